@@ -1,0 +1,231 @@
+//! Expansion and the canonical form for mechanics: sums of rational × products of powers,
+//! angle sums expanded into sines and cosines of their terms, and `sin² = 1 − cos²`.
+//!
+//! In the ring ℚ(params)[sin θ, cos θ, cos⁻¹θ] / (sin² + cos² − 1) every element has exactly
+//! one representation in which `sin θ` appears to the power 0 or 1 in each monomial; that
+//! is the form reached here, so two expressions equal in value that are polynomials in the
+//! sines and cosines of the coordinates become the same node.
+
+use std::collections::HashMap;
+
+use crate::{Exprs, Func, Id, Node};
+
+/// Integer powers of sums up to this are multiplied out; larger ones stay factored.
+const MAX_EXPAND_POWER: i64 = 64;
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum Mode {
+    /// Distribute products over sums only.
+    Expand,
+    /// Also expand angle sums and reduce `sin²` (the canonical form).
+    Canonical,
+}
+
+#[derive(Default, Debug, Clone)]
+pub(crate) struct CanonCache {
+    expand: HashMap<Id, Id>,
+    canonical: HashMap<Id, Id>,
+    trig: HashMap<(Func, Id), Id>,
+}
+
+impl Exprs {
+    /// Multiplies out products and integer powers of sums (arguments of functions too).
+    pub fn expand(&mut self, e: Id) -> Id {
+        self.canon_rec(e, Mode::Expand)
+    }
+
+    /// The canonical form: expanded, `tan` written as `sin/cos`, sines and cosines of sums
+    /// and of integer multiples expanded, and every `sin(a)^k` with `k ≥ 2` reduced by
+    /// `sin² = 1 − cos²`. Results are cached, so repeated calls are cheap.
+    pub fn canonical(&mut self, e: Id) -> Id {
+        self.canon_rec(e, Mode::Canonical)
+    }
+
+    fn cache(&mut self, mode: Mode) -> &mut HashMap<Id, Id> {
+        match mode {
+            Mode::Expand => &mut self.canon_cache.expand,
+            Mode::Canonical => &mut self.canon_cache.canonical,
+        }
+    }
+
+    fn canon_rec(&mut self, e: Id, mode: Mode) -> Id {
+        if let Some(&r) = self.cache(mode).get(&e) {
+            return r;
+        }
+        let r = match self.node(e).clone() {
+            Node::Num(_) | Node::Sym(_) => e,
+            Node::Add(ts) => {
+                let ts: Vec<Id> = ts.iter().map(|&t| self.canon_rec(t, mode)).collect();
+                self.add(&ts)
+            }
+            Node::Mul(fs) => {
+                let mut acc = self.one();
+                for &f in fs.iter() {
+                    let f = self.canon_rec(f, mode);
+                    acc = self.expand_product(acc, f, mode);
+                }
+                acc
+            }
+            Node::Pow(b, x) => {
+                let b = self.canon_rec(b, mode);
+                let x = self.canon_rec(x, mode);
+                match self.as_num(x).and_then(|n| n.to_i64()) {
+                    Some(n) if (2..=MAX_EXPAND_POWER).contains(&n) && matches!(self.node(b), Node::Add(_)) => {
+                        let mut acc = b;
+                        for _ in 1..n {
+                            acc = self.expand_product(acc, b, mode);
+                        }
+                        acc
+                    }
+                    _ => {
+                        let p = self.pow(b, x);
+                        self.reduce(p, mode)
+                    }
+                }
+            }
+            Node::Call(f, a) => {
+                let a = self.canon_rec(a, mode);
+                match (mode, f) {
+                    (Mode::Canonical, Func::Sin | Func::Cos) => self.expand_trig(f, a),
+                    (Mode::Canonical, Func::Tan) => {
+                        let s = self.expand_trig(Func::Sin, a);
+                        let c = self.expand_trig(Func::Cos, a);
+                        let m1 = self.int(-1);
+                        let inv = self.pow(c, m1);
+                        let inv = self.canon_rec(inv, mode);
+                        self.expand_product(s, inv, mode)
+                    }
+                    _ => self.call(f, a),
+                }
+            }
+        };
+        self.cache(mode).insert(e, r);
+        r
+    }
+
+    /// The terms of a sum, or the expression itself as the only term.
+    fn terms(&self, e: Id) -> Vec<Id> {
+        match self.node(e) {
+            Node::Add(ts) => ts.to_vec(),
+            _ => vec![e],
+        }
+    }
+
+    /// `a * b` multiplied out, for `a` and `b` already in form.
+    fn expand_product(&mut self, a: Id, b: Id, mode: Mode) -> Id {
+        let (ta, tb) = (self.terms(a), self.terms(b));
+        if ta.len() == 1 && tb.len() == 1 {
+            let m = self.mul2(a, b);
+            return self.reduce(m, mode);
+        }
+        let mut out = Vec::with_capacity(ta.len() * tb.len());
+        for &x in &ta {
+            for &y in &tb {
+                let m = self.mul2(x, y);
+                out.push(self.reduce(m, mode));
+            }
+        }
+        self.add(&out)
+    }
+
+    /// Rewrites `sin(a)^k`, `k ≥ 2`, inside a monomial as `sin(a)^(k mod 2) (1 − cos²a)^(k/2)`.
+    fn reduce(&mut self, m: Id, mode: Mode) -> Id {
+        if mode == Mode::Expand {
+            return m;
+        }
+        match self.node(m).clone() {
+            Node::Add(ts) => {
+                let ts: Vec<Id> = ts.iter().map(|&t| self.reduce(t, mode)).collect();
+                self.add(&ts)
+            }
+            Node::Pow(..) | Node::Mul(_) => {
+                let factors: Vec<Id> = match self.node(m) {
+                    Node::Mul(fs) => fs.to_vec(),
+                    _ => vec![m],
+                };
+                let mut keep = Vec::with_capacity(factors.len());
+                let mut expansions = Vec::new();
+                for f in factors {
+                    match *self.node(f) {
+                        Node::Pow(s, k) => match (self.node(s), self.as_num(k).and_then(|k| k.to_i64())) {
+                            (Node::Call(Func::Sin, a), Some(k)) if k >= 2 => {
+                                let a = *a;
+                                if k % 2 == 1 {
+                                    keep.push(s);
+                                }
+                                let c = self.cos(a);
+                                let c2 = self.powi(c, 2);
+                                let one = self.one();
+                                let base = self.sub(one, c2);
+                                let mut acc = self.one();
+                                for _ in 0..k / 2 {
+                                    acc = self.expand_product(acc, base, Mode::Expand);
+                                }
+                                expansions.push(acc);
+                            }
+                            _ => keep.push(f),
+                        },
+                        _ => keep.push(f),
+                    }
+                }
+                if expansions.is_empty() {
+                    return m;
+                }
+                let mut acc = self.mul(&keep);
+                for x in expansions {
+                    acc = self.expand_product(acc, x, Mode::Expand);
+                }
+                acc
+            }
+            _ => m,
+        }
+    }
+
+    /// `sin(a)` or `cos(a)` with sums and integer multiples in `a` expanded.
+    fn expand_trig(&mut self, f: Func, a: Id) -> Id {
+        if let Some(&r) = self.canon_cache.trig.get(&(f, a)) {
+            return r;
+        }
+        let split = match self.node(a).clone() {
+            Node::Add(ts) => {
+                let rest = self.add(&ts[1..]);
+                Some((ts[0], rest))
+            }
+            Node::Mul(fs) => match self.as_num(fs[0]).and_then(|c| c.to_i64()) {
+                Some(c) if c >= 2 => {
+                    // sin(c·x) = sin(x + (c−1)·x), where x is the rest of the product.
+                    let (x, _) = self.split_coefficient(a);
+                    let c1 = self.int(c - 1);
+                    let rest = self.mul2(c1, x);
+                    Some((x, rest))
+                }
+                _ => None,
+            },
+            _ => None,
+        };
+        let r = match split {
+            None => self.call(f, a),
+            Some((x, y)) => {
+                let (sx, cx) = (self.expand_trig(Func::Sin, x), self.expand_trig(Func::Cos, x));
+                let (sy, cy) = (self.expand_trig(Func::Sin, y), self.expand_trig(Func::Cos, y));
+                let mode = Mode::Canonical;
+                match f {
+                    // sin(x + y) = sin x cos y + cos x sin y
+                    Func::Sin => {
+                        let p = self.expand_product(sx, cy, mode);
+                        let q = self.expand_product(cx, sy, mode);
+                        self.add2(p, q)
+                    }
+                    // cos(x + y) = cos x cos y − sin x sin y
+                    _ => {
+                        let p = self.expand_product(cx, cy, mode);
+                        let q = self.expand_product(sx, sy, mode);
+                        self.sub(p, q)
+                    }
+                }
+            }
+        };
+        self.canon_cache.trig.insert((f, a), r);
+        r
+    }
+}

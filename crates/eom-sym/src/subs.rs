@@ -1,0 +1,85 @@
+//! Substitution and symbol queries.
+
+use std::collections::HashMap;
+
+use crate::{Exprs, Id, Node, Symbol};
+
+impl Exprs {
+    /// Simultaneous substitution: every occurrence of a key of `map` (any subexpression,
+    /// usually a symbol) is replaced by its value; replacements are not substituted again.
+    pub fn subs(&mut self, e: Id, map: &HashMap<Id, Id>) -> Id {
+        let mut memo: HashMap<Id, Id> = HashMap::new();
+        self.subs_rec(e, map, &mut memo)
+    }
+
+    fn subs_rec(&mut self, e: Id, map: &HashMap<Id, Id>, memo: &mut HashMap<Id, Id>) -> Id {
+        if let Some(&r) = map.get(&e) {
+            return r;
+        }
+        if let Some(&r) = memo.get(&e) {
+            return r;
+        }
+        let r = match self.node(e).clone() {
+            Node::Num(_) | Node::Sym(_) => e,
+            Node::Add(ts) => {
+                let ts: Vec<Id> = ts.iter().map(|&t| self.subs_rec(t, map, memo)).collect();
+                self.add(&ts)
+            }
+            Node::Mul(fs) => {
+                let fs: Vec<Id> = fs.iter().map(|&f| self.subs_rec(f, map, memo)).collect();
+                self.mul(&fs)
+            }
+            Node::Pow(b, x) => {
+                let b = self.subs_rec(b, map, memo);
+                let x = self.subs_rec(x, map, memo);
+                self.pow(b, x)
+            }
+            Node::Call(f, a) => {
+                let a = self.subs_rec(a, map, memo);
+                self.call(f, a)
+            }
+        };
+        memo.insert(e, r);
+        r
+    }
+
+    /// The ids of every node reachable from `roots`, in increasing order, so children come
+    /// before parents (the order in which to evaluate them). Iterative: no recursion depth.
+    pub fn reachable(&self, roots: &[Id]) -> Vec<Id> {
+        let mut seen = vec![false; self.len()];
+        let mut stack: Vec<Id> = roots.to_vec();
+        let mut out = Vec::new();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id.index()], true) {
+                continue;
+            }
+            out.push(id);
+            match self.node(id) {
+                Node::Num(_) | Node::Sym(_) => {}
+                Node::Add(xs) | Node::Mul(xs) => stack.extend(xs.iter().copied()),
+                Node::Pow(b, x) => stack.extend([*b, *x]),
+                Node::Call(_, a) => stack.push(*a),
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// The symbols in `e`, in declaration order.
+    pub fn free_symbols(&self, e: Id) -> Vec<Symbol> {
+        let mut syms: Vec<Symbol> =
+            self.reachable(&[e]).into_iter().filter_map(|id| self.as_sym(id)).collect();
+        syms.sort_unstable();
+        syms
+    }
+
+    /// Whether `s` occurs in `e`.
+    pub fn contains(&self, e: Id, s: Symbol) -> bool {
+        self.free_symbols(e).contains(&s)
+    }
+
+    /// Number of distinct nodes reachable from `roots` (the size of the DAG).
+    pub fn dag_size(&self, roots: &[Id]) -> usize {
+        self.reachable(roots).len()
+    }
+}
