@@ -70,7 +70,10 @@ impl Exprs {
                 let b = self.canon_rec(b, mode);
                 let x = self.canon_rec(x, mode);
                 match self.as_num(x).and_then(|n| n.to_i64()) {
-                    Some(n) if (2..=MAX_EXPAND_POWER).contains(&n) && matches!(self.node(b), Node::Add(_)) => {
+                    Some(n)
+                        if (2..=MAX_EXPAND_POWER).contains(&n)
+                            && matches!(self.node(b), Node::Add(_)) =>
+                    {
                         let mut acc = b;
                         for _ in 1..n {
                             acc = self.expand_product(acc, b, mode);
@@ -147,24 +150,26 @@ impl Exprs {
                 let mut expansions = Vec::new();
                 for f in factors {
                     match *self.node(f) {
-                        Node::Pow(s, k) => match (self.node(s), self.as_num(k).and_then(|k| k.to_i64())) {
-                            (Node::Call(Func::Sin, a), Some(k)) if k >= 2 => {
-                                let a = *a;
-                                if k % 2 == 1 {
-                                    keep.push(s);
+                        Node::Pow(s, k) => {
+                            match (self.node(s), self.as_num(k).and_then(|k| k.to_i64())) {
+                                (Node::Call(Func::Sin, a), Some(k)) if k >= 2 => {
+                                    let a = *a;
+                                    if k % 2 == 1 {
+                                        keep.push(s);
+                                    }
+                                    let c = self.cos(a);
+                                    let c2 = self.powi(c, 2);
+                                    let one = self.one();
+                                    let base = self.sub(one, c2);
+                                    let mut acc = self.one();
+                                    for _ in 0..k / 2 {
+                                        acc = self.expand_product(acc, base, Mode::Expand);
+                                    }
+                                    expansions.push(acc);
                                 }
-                                let c = self.cos(a);
-                                let c2 = self.powi(c, 2);
-                                let one = self.one();
-                                let base = self.sub(one, c2);
-                                let mut acc = self.one();
-                                for _ in 0..k / 2 {
-                                    acc = self.expand_product(acc, base, Mode::Expand);
-                                }
-                                expansions.push(acc);
+                                _ => keep.push(f),
                             }
-                            _ => keep.push(f),
-                        },
+                        }
                         _ => keep.push(f),
                     }
                 }

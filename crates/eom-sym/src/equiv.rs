@@ -41,7 +41,7 @@ impl Exprs {
             return Equivalence { equal: false, method: Method::Canonical };
         }
         let syms = self.free_symbols(d);
-        let mut rng = SplitMix(0x5eed_0f_e0a1);
+        let mut rng = SplitMix(0x005e_ed0f_e0a1);
         let mut agreed = 0;
         for point in 0..POINTS {
             let values: Vec<(crate::Symbol, f64)> = syms

@@ -31,4 +31,12 @@ pub enum SymError {
         /// Byte range in the parsed string.
         span: Range<usize>,
     },
+    /// An expression used a name that is neither declared nor otherwise defined.
+    #[error("unknown symbol `{name}`")]
+    UnknownSymbol {
+        /// The name as written.
+        name: String,
+        /// Byte range of the name in the parsed string.
+        span: Range<usize>,
+    },
 }

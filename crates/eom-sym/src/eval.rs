@@ -23,7 +23,8 @@ impl Exprs {
             let v = |x: &Id| vals[slot[x.index()]];
             let y = match self.node(id) {
                 Node::Num(r) => r.to_f64(),
-                Node::Sym(s) => value(*s).ok_or_else(|| SymError::MissingSymbol { name: self.symbol_text(*s) })?,
+                Node::Sym(s) => value(*s)
+                    .ok_or_else(|| SymError::MissingSymbol { name: self.symbol_text(*s) })?,
                 Node::Add(ts) => ts.iter().map(v).sum(),
                 Node::Mul(fs) => fs.iter().map(v).product(),
                 Node::Pow(b, x) => {

@@ -278,7 +278,7 @@ impl Exprs {
             }
         }
         if split.len() > 1 {
-            split.sort_by(|a, b| self.cmp(a.0, b.0));
+            split.sort_by(|a, b| self.cmp_term(a.0, b.0));
         }
         let mut out: Vec<Id> = Vec::with_capacity(split.len() + 1);
         if !constant.is_zero() {
@@ -482,10 +482,12 @@ impl Exprs {
         }
         match (self.node(base).clone(), e_num) {
             (Node::Num(b), _) if b.is_one() => self.one(),
-            (Node::Num(b), Some(e)) if e.is_integer() => match e.to_i64().and_then(|n| b.pow_int(n)) {
-                Some(v) => self.num(v),
-                None => self.intern(Node::Pow(base, exponent)),
-            },
+            (Node::Num(b), Some(e)) if e.is_integer() => {
+                match e.to_i64().and_then(|n| b.pow_int(n)) {
+                    Some(v) => self.num(v),
+                    None => self.intern(Node::Pow(base, exponent)),
+                }
+            }
             (Node::Num(b), Some(e)) if !b.is_negative() => {
                 // Exact roots: (4/9)^(3/2) = 8/27.
                 let q = e.denom().try_into().ok().filter(|&q: &u32| q <= 64);
@@ -580,18 +582,25 @@ impl Exprs {
             return Ordering::Equal;
         }
         let (na, nb) = (self.node(a), self.node(b));
+        // Factors read as one writes them: number, parameters, coordinates, functions of
+        // them, then velocities and accelerations: `2*l*m*cos(phi)*dot(phi)`.
         let rank = |n: &Node| match n {
             Node::Num(_) => 0,
-            Node::Sym(_) => 1,
+            Node::Sym(s) => match self.symbol_kind(*s) {
+                SymbolKind::Derivative { .. } => 3,
+                _ => 1,
+            },
             Node::Call(..) => 2,
-            Node::Pow(..) => 3,
-            Node::Mul(_) => 4,
-            Node::Add(_) => 5,
+            Node::Pow(..) => 4,
+            Node::Mul(_) => 5,
+            Node::Add(_) => 6,
         };
         rank(na).cmp(&rank(nb)).then_with(|| match (na, nb) {
             (Node::Num(x), Node::Num(y)) => x.cmp(y),
             (Node::Sym(x), Node::Sym(y)) => self.cmp_symbol(*x, *y),
-            (Node::Call(f, x), Node::Call(g, y)) => f.cmp(g).then_with(|| self.cmp(*x, *y)),
+            (Node::Call(f, x), Node::Call(g, y)) => {
+                f.name().cmp(g.name()).then_with(|| self.cmp(*x, *y))
+            }
             (Node::Pow(b1, e1), Node::Pow(b2, e2)) => {
                 self.cmp(*b1, *b2).then_with(|| self.cmp(*e1, *e2))
             }
@@ -606,6 +615,42 @@ impl Exprs {
             }
             _ => Ordering::Equal,
         })
+    }
+
+    /// The order of terms in a sum: monomials compared factor by factor (by base, higher
+    /// powers first), so `a^2 + 2*a*b + b^2` reads as one writes it.
+    pub(crate) fn cmp_term(&self, a: Id, b: Id) -> Ordering {
+        if a == b {
+            return Ordering::Equal;
+        }
+        let fa = self.factor_list(a);
+        let fb = self.factor_list(b);
+        for (&x, &y) in fa.iter().zip(fb.iter()) {
+            let (bx, ex) = self.base_exp(x);
+            let (by, ey) = self.base_exp(y);
+            let o = self.cmp(bx, by).then_with(|| match (self.as_num(ex), self.as_num(ey)) {
+                (Some(p), Some(q)) => q.cmp(p),
+                _ => self.cmp(ey, ex),
+            });
+            if o != Ordering::Equal {
+                return o;
+            }
+        }
+        fa.len().cmp(&fb.len()).then_with(|| self.cmp(a, b))
+    }
+
+    fn factor_list(&self, id: Id) -> Vec<Id> {
+        match self.node(id) {
+            Node::Mul(fs) => fs.iter().copied().filter(|&f| self.as_num(f).is_none()).collect(),
+            _ => vec![id],
+        }
+    }
+
+    fn base_exp(&self, f: Id) -> (Id, Id) {
+        match *self.node(f) {
+            Node::Pow(b, e) => (b, e),
+            _ => (f, Id(1)),
+        }
     }
 
     fn cmp_symbol(&self, x: Symbol, y: Symbol) -> Ordering {

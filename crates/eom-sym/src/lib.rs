@@ -31,10 +31,13 @@ mod equiv;
 mod error;
 mod eval;
 mod exprs;
+mod latex;
 mod node;
 mod number;
+mod parse;
 mod subs;
 mod symbol;
+mod tape;
 mod text;
 
 pub use equiv::{Equivalence, Method};
@@ -43,3 +46,4 @@ pub use exprs::Exprs;
 pub use node::{Func, Id, Node};
 pub use number::Rational;
 pub use symbol::{Symbol, SymbolKind};
+pub use tape::{OpCounts, Tape};

@@ -128,7 +128,7 @@ impl Rational {
     }
     /// The exact `q`-th root when it exists (`q ≥ 1`), e.g. `(4/9)^(1/2) = 2/3`.
     pub fn exact_root(&self, q: u32) -> Option<Rational> {
-        if self.is_negative() && q % 2 == 0 {
+        if self.is_negative() && q.is_multiple_of(2) {
             return None;
         }
         let root = |n: &BigInt| -> Option<BigInt> {

@@ -65,7 +65,8 @@ impl Exprs {
             }
             Node::Add(ts) => {
                 // Constant last: `x + 1`, as one writes it.
-                let mut order: Vec<Id> = ts.iter().copied().filter(|&t| self.as_num(t).is_none()).collect();
+                let mut order: Vec<Id> =
+                    ts.iter().copied().filter(|&t| self.as_num(t).is_none()).collect();
                 order.extend(ts.iter().copied().filter(|&t| self.as_num(t).is_some()));
                 let mut s = String::new();
                 for (i, &t) in order.iter().enumerate() {
@@ -113,7 +114,11 @@ impl Exprs {
         let mut coef = Rational::one();
         let mut numer: Vec<String> = Vec::new();
         let mut denom: Vec<String> = Vec::new();
-        let mut last_numer_is_power = false;
+        // How the lone power binds when the product is just that power: `sqrt(x)` is an
+        // atom, `x^2` a power.
+        let mut power_prec = Prec::Product;
+        // Whether the one symbolic denominator is a sum to the first power.
+        let mut denom_sum = false;
         for &f in &factors {
             match self.node(f) {
                 Node::Num(r) => coef = r.clone(),
@@ -121,10 +126,16 @@ impl Exprs {
                     let e = *e;
                     let b = *b;
                     match self.as_num(e) {
-                        Some(k) if k.is_negative() => denom.push(self.power_text(b, &k.abs())),
+                        // `0^(-2)` stays in the numerator: `1/0^2` would read back as `1/0`.
+                        Some(k) if k.is_negative() && !self.is_zero(b) => {
+                            denom.push(self.power_text(b, &k.abs()));
+                            denom_sum =
+                                k == &Rational::int(-1) && matches!(self.node(b), Node::Add(_));
+                        }
                         Some(k) => {
+                            let half = *k == Rational::frac(1, 2).expect("nonzero");
                             numer.push(self.power_text(b, k));
-                            last_numer_is_power = true;
+                            power_prec = if half { Prec::Atom } else { Prec::Power };
                         }
                         None => {
                             let mut s = String::new();
@@ -132,7 +143,7 @@ impl Exprs {
                             s.push('^');
                             self.write_text(e, Prec::Atom, &mut s);
                             numer.push(s);
-                            last_numer_is_power = true;
+                            power_prec = Prec::Power;
                         }
                     }
                 }
@@ -151,13 +162,23 @@ impl Exprs {
         }
         parts.extend(numer);
         if cd != "1" {
+            if denom.len() == 1 && denom_sum {
+                // `m/(m + x)/2`: `m/(2*(m + x))` would read back as `m/(2*m + 2*x)`.
+                denom.push(cd);
+                let mut s = if parts.is_empty() { "1".to_string() } else { parts.join("*") };
+                s.push('/');
+                s.push_str(&denom.join("/"));
+                return (negative, s, Prec::Product);
+            }
             denom.insert(0, cd);
         }
-        let only_power = parts.len() == 1 && denom.is_empty() && last_numer_is_power && factors.len() == 1;
+        let only_power = parts.len() == 1 && denom.is_empty() && factors.len() == 1;
         let mut s = if parts.is_empty() { "1".to_string() } else { parts.join("*") };
         if !denom.is_empty() {
             s.push('/');
-            if denom.len() == 1 && !denom[0].contains(['*', '/']) {
+            // Each denominator factor binds at least as a power (`x`, `x^(2/3)`,
+            // `sqrt(x*y)`, `(x + y)^2`), so one needs no parentheses.
+            if denom.len() == 1 {
                 s.push_str(&denom[0]);
             } else {
                 s.push('(');
@@ -165,11 +186,12 @@ impl Exprs {
                 s.push(')');
             }
         }
-        let prec = if only_power { Prec::Power } else { Prec::Product };
+        let prec = if only_power { power_prec } else { Prec::Product };
         (negative, s, prec)
     }
 
-    /// `b^k` for a positive rational `k`: `sqrt(b)` for 1/2, `b^2`, `b^(2/3)`.
+    /// `b^k` for a rational `k` (negative only for `b = 0`): `sqrt(b)` for 1/2, `b^2`,
+    /// `b^(2/3)`, `0^(-1)`.
     fn power_text(&self, b: Id, k: &Rational) -> String {
         let mut s = String::new();
         if k.is_one() {
@@ -184,7 +206,7 @@ impl Exprs {
         }
         self.write_text(b, Prec::Atom, &mut s);
         s.push('^');
-        if k.is_integer() {
+        if k.is_integer() && !k.is_negative() {
             s.push_str(&k.to_string());
         } else {
             s.push('(');
@@ -194,4 +216,3 @@ impl Exprs {
         s
     }
 }
-

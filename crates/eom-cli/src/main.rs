@@ -1,0 +1,96 @@
+//! `eom`: derive equations of motion from a model file, and the symbolic calculator.
+
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod derive;
+mod sym;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "eom",
+    version,
+    about = "Equations of motion of planar mechanical systems, derived symbolically"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Derive the equations of motion of a model file (Lagrange's equations).
+    Derive(derive::DeriveArgs),
+    /// The symbolic calculator: differentiate, simplify, print expressions.
+    #[command(subcommand)]
+    Sym(sym::SymCommand),
+}
+
+/// Why a command failed. Usage errors (exit 2) are clap's; everything here exits 1.
+#[derive(Debug)]
+pub enum Failure {
+    /// A model file with problems: the rendered diagnostics.
+    Model(String),
+    /// Anything else.
+    Other(anyhow::Error),
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(e: anyhow::Error) -> Self {
+        Failure::Other(e)
+    }
+}
+
+/// Loads a model file, turning its diagnostics into a failure.
+pub fn load_model(path: &Path) -> Result<eom_mech::System, Failure> {
+    eom_model::load_file(path).map_err(|e| Failure::Model(e.to_string()))
+}
+
+/// Writes `text` to `path` (atomically: a temporary file, then a rename) or to stdout.
+pub fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
+    match path {
+        None => {
+            let mut out = std::io::stdout().lock();
+            // A closed pipe (eom … | head) is not an error worth reporting.
+            let _ = out.write_all(text.as_bytes());
+            Ok(())
+        }
+        Some(path) => {
+            let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+            let name =
+                path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+            let result = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
+            if let Err(e) = result {
+                let _ = std::fs::remove_file(&tmp);
+                return Err(Failure::Other(anyhow::anyhow!(
+                    "cannot write {}: {e}",
+                    path.display()
+                )));
+            }
+            Ok(())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Derive(args) => derive::run(args),
+        Command::Sym(cmd) => sym::run(cmd).map_err(Failure::Other),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Model(text)) => {
+            eprintln!("{text}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Other(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,94 @@
+//! Checks every derivation's result must pass: M symmetric, every coordinate moving some
+//! mass, and M positive definite at the model's parameter values.
+
+use eom_sym::{Exprs, Symbol};
+
+use crate::{Equations, MechError};
+
+/// Configurations at which positive definiteness is checked: q = 0 and a few seeded ones.
+const SAMPLES: usize = 8;
+
+pub(crate) fn check(eq: &Equations) -> Result<(), MechError> {
+    let ex = &eq.system.exprs;
+    let n = eq.dof();
+    for i in 0..n {
+        for j in 0..i {
+            if eq.mass_matrix[i][j] != eq.mass_matrix[j][i] {
+                return Err(MechError::Asymmetric { i, j });
+            }
+        }
+    }
+    for (i, c) in eq.system.coordinates.iter().enumerate() {
+        if eq.mass_matrix[i].iter().all(|&m| ex.is_zero(m)) {
+            return Err(MechError::UnusedCoordinate { name: c.name.clone() });
+        }
+    }
+    let coords = eq.coordinates();
+    let mut seed = 0x00c0_ffee_u64;
+    for sample in 0..SAMPLES {
+        let values: Vec<f64> = coords
+            .iter()
+            .map(|_| if sample == 0 { 0.0 } else { -3.0 + 6.0 * next_unit(&mut seed) })
+            .collect();
+        let m = numeric_mass_matrix(eq, ex, &coords, &values)?;
+        if !cholesky_ok(&m) {
+            let at = eq
+                .system
+                .coordinates
+                .iter()
+                .zip(&values)
+                .map(|(c, v)| format!("{} = {v:.3}", c.name))
+                .collect::<Vec<_>>()
+                .join(", ");
+            return Err(MechError::NotPositiveDefinite { at });
+        }
+    }
+    Ok(())
+}
+
+fn numeric_mass_matrix(
+    eq: &Equations,
+    ex: &Exprs,
+    coords: &[Symbol],
+    values: &[f64],
+) -> Result<Vec<Vec<f64>>, MechError> {
+    let lookup = |s: Symbol| {
+        coords
+            .iter()
+            .position(|&c| c == s)
+            .map(|i| values[i])
+            .or_else(|| eq.system.parameter_value(s))
+    };
+    let mut m = Vec::with_capacity(eq.dof());
+    for row in &eq.mass_matrix {
+        m.push(ex.eval_many(row, &lookup)?);
+    }
+    Ok(m)
+}
+
+/// Whether the symmetric matrix `m` has a Cholesky factor (is positive definite).
+pub(crate) fn cholesky_ok(m: &[Vec<f64>]) -> bool {
+    let n = m.len();
+    let mut l = vec![vec![0.0; n]; n];
+    let scale =
+        m.iter().enumerate().map(|(i, r)| r[i].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    for j in 0..n {
+        let d = m[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
+        if d.is_nan() || d <= 1e-12 * scale {
+            return false;
+        }
+        l[j][j] = d.sqrt();
+        for i in j + 1..n {
+            l[i][j] = (m[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / l[j][j];
+        }
+    }
+    true
+}
+
+fn next_unit(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}

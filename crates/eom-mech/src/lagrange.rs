@@ -1,0 +1,274 @@
+//! Lagrange's equations (9): energies of the bodies, virtual work of the loads, and the
+//! mass matrix and forcing that follow.
+
+use std::collections::HashMap;
+
+use eom_sym::{Exprs, Id, Symbol};
+
+use crate::equations::{BodyTerms, BodyTorque, Derivation, LagrangeTerms, LoadTerms, PointForce};
+use crate::{Equations, Load, LoadKind, MechError, Method, System};
+
+/// Derives the equations of motion of `system` by Lagrange's equations (9).
+pub fn lagrange(system: &System) -> Result<Equations, MechError> {
+    if system.coordinates.is_empty() {
+        return Err(MechError::NoCoordinates);
+    }
+    let mut sys = system.clone();
+    let ex = &mut sys.exprs;
+    let q: Vec<Symbol> = system.coordinates.iter().map(|c| c.symbol).collect();
+    let qd: Vec<Symbol> = q.iter().map(|&s| ex.derivative(s, 1).expect("coordinate")).collect();
+    let qdd: Vec<Symbol> = q.iter().map(|&s| ex.derivative(s, 2).expect("coordinate")).collect();
+    let n = q.len();
+
+    let bodies = body_terms(ex, &system.bodies, system.gravity);
+    let mut loads = Vec::with_capacity(system.loads.len());
+    for load in &system.loads {
+        loads.push(load_terms(ex, system, load, &q, &qd)?);
+    }
+
+    let k_terms: Vec<Id> = bodies.iter().map(|b| b.kinetic_energy).collect();
+    let k = ex.add(&k_terms);
+    let k = ex.canonical(k);
+    let mut pi_terms: Vec<Id> = bodies.iter().map(|b| b.potential_energy).collect();
+    pi_terms.extend(loads.iter().filter_map(|l| l.potential));
+    let pi = ex.add(&pi_terms);
+    let pi = ex.canonical(pi);
+    let r_terms: Vec<Id> = loads.iter().filter_map(|l| l.dissipation).collect();
+    let dissipation = ex.add(&r_terms);
+    let dissipation = ex.canonical(dissipation);
+
+    // Generalized forces, eq. (10), summed over the loads.
+    let mut generalized = Vec::with_capacity(n);
+    for i in 0..n {
+        let parts: Vec<Id> = loads.iter().map(|l| l.generalized[i]).collect();
+        let qi = ex.add(&parts);
+        generalized.push(ex.canonical(qi));
+    }
+
+    // Lagrange's equation (9) per coordinate; its residual is M q̈ − F.
+    let zero = ex.zero();
+    let no_acceleration: HashMap<Id, Id> = qdd.iter().map(|&s| (ex.sym(s), zero)).collect();
+    let mut lagrange = Vec::with_capacity(n);
+    let mut mass_matrix = vec![vec![zero; n]; n];
+    let mut forcing = Vec::with_capacity(n);
+    for i in 0..n {
+        let dk_dqd = ex.diff(k, qd[i]);
+        let dk_dqd = ex.canonical(dk_dqd);
+        let ddt = ex.dt(dk_dqd);
+        let ddt = ex.canonical(ddt);
+        let dk_dq = ex.diff(k, q[i]);
+        let dk_dq = ex.canonical(dk_dq);
+        let dpi_dq = ex.diff(pi, q[i]);
+        let dpi_dq = ex.canonical(dpi_dq);
+        let lhs = ex.sub(ddt, dk_dq);
+        let lhs = ex.add2(lhs, dpi_dq);
+        let residual = ex.sub(lhs, generalized[i]);
+        let residual = ex.canonical(residual);
+        for (j, &a) in qdd.iter().enumerate() {
+            let m = ex.diff(residual, a);
+            mass_matrix[i][j] = ex.canonical(m);
+        }
+        let rest = ex.subs(residual, &no_acceleration);
+        let f = ex.neg(rest);
+        forcing.push(ex.canonical(f));
+        lagrange.push(LagrangeTerms {
+            dk_dqd,
+            ddt_dk_dqd: ddt,
+            dk_dq,
+            dpi_dq,
+            generalized_force: generalized[i],
+        });
+    }
+
+    let input_matrix =
+        input_matrix(ex, &forcing, &system.inputs.iter().map(|u| u.symbol).collect::<Vec<_>>());
+    let equations = Equations {
+        velocities: qd,
+        accelerations: qdd,
+        mass_matrix,
+        forcing,
+        input_matrix,
+        kinetic_energy: k,
+        potential_energy: pi,
+        dissipation,
+        generalized_forces: generalized,
+        derivation: Derivation { bodies, loads, lagrange },
+        method: Method::Lagrange,
+        system: sys,
+    };
+    crate::check::check(&equations)?;
+    Ok(equations)
+}
+
+/// Positions, velocities and energies of each body (eq. 1, 12, 11).
+fn body_terms(ex: &mut Exprs, bodies: &[crate::Body], gravity: [Id; 2]) -> Vec<BodyTerms> {
+    let half = ex.num(eom_sym::Rational::frac(1, 2).expect("nonzero"));
+    bodies
+        .iter()
+        .map(|b| {
+            let vx = ex.dt(b.position[0]);
+            let vy = ex.dt(b.position[1]);
+            let velocity = [ex.canonical(vx), ex.canonical(vy)];
+            let vx2 = ex.powi(velocity[0], 2);
+            let vy2 = ex.powi(velocity[1], 2);
+            let v2 = ex.add2(vx2, vy2);
+            let mut k = ex.mul(&[half, b.mass, v2]);
+            let angular_velocity = b.angle.map(|a| {
+                let w = ex.dt(a);
+                ex.canonical(w)
+            });
+            if let (Some(w), Some(inertia)) = (angular_velocity, b.inertia) {
+                let w2 = ex.powi(w, 2);
+                let kr = ex.mul(&[half, inertia, w2]);
+                k = ex.add2(k, kr);
+            }
+            // Π = −m g·r
+            let gx = ex.mul(&[gravity[0], b.position[0]]);
+            let gy = ex.mul(&[gravity[1], b.position[1]]);
+            let gr = ex.add2(gx, gy);
+            let pi = ex.mul2(b.mass, gr);
+            let pi = ex.neg(pi);
+            BodyTerms {
+                name: b.name.clone(),
+                position: b.position,
+                velocity,
+                angle: b.angle,
+                angular_velocity,
+                kinetic_energy: ex.canonical(k),
+                potential_energy: ex.canonical(pi),
+            }
+        })
+        .collect()
+}
+
+/// The virtual work of one load, as generalized forces (eq. 10).
+fn load_terms(
+    ex: &mut Exprs,
+    system: &System,
+    load: &Load,
+    q: &[Symbol],
+    qd: &[Symbol],
+) -> Result<LoadTerms, MechError> {
+    let zero = ex.zero();
+    let mut terms = LoadTerms {
+        name: load.name.clone(),
+        description: load.description.clone(),
+        kind: "",
+        forces: Vec::new(),
+        torques: Vec::new(),
+        potential: None,
+        dissipation: None,
+        generalized: vec![zero; q.len()],
+    };
+    let angle_of = |body: &str| -> Result<Id, MechError> {
+        system.body(body)?.angle.ok_or_else(|| MechError::BodyWithoutAngle {
+            body: body.to_string(),
+            load: load.name.clone(),
+        })
+    };
+    match &load.kind {
+        LoadKind::Force { force, point } => {
+            terms.kind = "force";
+            terms.forces.push(PointForce { force: *force, point: *point });
+        }
+        LoadKind::Torque { on, torque, reaction } => {
+            terms.kind = if reaction.is_some() { "motor" } else { "torque" };
+            terms.torques.push(BodyTorque {
+                body: on.clone(),
+                torque: *torque,
+                angle: angle_of(on)?,
+            });
+            if let Some(stator) = reaction {
+                let minus = ex.neg(*torque);
+                terms.torques.push(BodyTorque {
+                    body: stator.clone(),
+                    torque: minus,
+                    angle: angle_of(stator)?,
+                });
+            }
+        }
+        LoadKind::Couple { on, torque, radius } => {
+            // eq. (13): F₁ = T/(2ρ) [−sin ψ, cos ψ] at c + ρ[cos ψ, sin ψ], F₂ = −F₁ at c − ρ[cos ψ, sin ψ].
+            terms.kind = "couple";
+            let body = system.body(on)?;
+            let psi = angle_of(on)?;
+            let (s, c) = (ex.sin(psi), ex.cos(psi));
+            let two = ex.int(2);
+            let two_r = ex.mul2(two, *radius);
+            let f = ex.div(*torque, two_r);
+            let fx = ex.mul2(f, s);
+            let fx = ex.neg(fx);
+            let fy = ex.mul2(f, c);
+            let (rc, rs) = (ex.mul2(*radius, c), ex.mul2(*radius, s));
+            let p1 = [ex.add2(body.position[0], rc), ex.add2(body.position[1], rs)];
+            let p2 = [ex.sub(body.position[0], rc), ex.sub(body.position[1], rs)];
+            let f2 = [ex.neg(fx), ex.neg(fy)];
+            terms.forces.push(PointForce { force: [fx, fy], point: p1 });
+            terms.forces.push(PointForce { force: f2, point: p2 });
+        }
+        LoadKind::Spring { stiffness, extension } => {
+            terms.kind = "spring";
+            let half = ex.num(eom_sym::Rational::frac(1, 2).expect("nonzero"));
+            let e2 = ex.powi(*extension, 2);
+            let v = ex.mul(&[half, *stiffness, e2]);
+            terms.potential = Some(ex.canonical(v));
+        }
+        LoadKind::Damper { coefficient, rate } => {
+            terms.kind = "damper";
+            let half = ex.num(eom_sym::Rational::frac(1, 2).expect("nonzero"));
+            let v2 = ex.powi(*rate, 2);
+            let r = ex.mul(&[half, *coefficient, v2]);
+            let r = ex.canonical(r);
+            terms.dissipation = Some(r);
+            for (i, &v) in qd.iter().enumerate() {
+                let d = ex.diff(r, v);
+                let d = ex.neg(d);
+                terms.generalized[i] = ex.canonical(d);
+            }
+        }
+        LoadKind::Generalized { coordinate, value } => {
+            terms.kind = "generalized force";
+            let i = system
+                .coordinates
+                .iter()
+                .position(|c| &c.name == coordinate)
+                .ok_or_else(|| MechError::UnknownCoordinate { name: coordinate.clone() })?;
+            terms.generalized[i] = *value;
+        }
+    }
+    // eq. (10): Qᵢ = Σₖ Fₖ·∂rₖ/∂qᵢ, plus Σ τ ∂θ/∂qᵢ for torques.
+    for (i, &qi) in q.iter().enumerate() {
+        let mut parts = vec![terms.generalized[i]];
+        for pf in &terms.forces {
+            for axis in 0..2 {
+                let d = ex.diff(pf.point[axis], qi);
+                parts.push(ex.mul2(pf.force[axis], d));
+            }
+        }
+        for bt in &terms.torques {
+            let d = ex.diff(bt.angle, qi);
+            parts.push(ex.mul2(bt.torque, d));
+        }
+        let total = ex.add(&parts);
+        terms.generalized[i] = ex.canonical(total);
+    }
+    Ok(terms)
+}
+
+/// `∂F/∂u` when `F` is affine in `u`.
+fn input_matrix(ex: &mut Exprs, forcing: &[Id], inputs: &[Symbol]) -> Option<Vec<Vec<Id>>> {
+    let mut b = Vec::with_capacity(forcing.len());
+    for &f in forcing {
+        let mut row = Vec::with_capacity(inputs.len());
+        for &u in inputs {
+            let d = ex.diff(f, u);
+            let d = ex.canonical(d);
+            if inputs.iter().any(|&w| ex.contains(d, w)) {
+                return None;
+            }
+            row.push(d);
+        }
+        b.push(row);
+    }
+    Some(b)
+}

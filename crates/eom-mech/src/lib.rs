@@ -1,0 +1,56 @@
+//! # eom-mech: the mechanics of eom
+//!
+//! A [`System`] of planar rigid bodies and loads, built in code or loaded from a model
+//! file, becomes [`Equations`] `M(q) q̈ = F(q, q̇, u)` by [`lagrange`]: kinetic energy from
+//! each body's velocity and angular velocity (eq. 12), potential energy from gravity and
+//! springs (eq. 11), generalized forces by virtual work (eq. 10, 14), and Lagrange's
+//! equation (9) per coordinate. The [`Derivation`] keeps every intermediate step.
+//!
+//! The paper's point, as code: a torque on the wheel alone and a motor whose stator sits on
+//! the rod are different loads, and they give different equations.
+//!
+//! ```
+//! use eom_mech::{Body, Load, System, lagrange};
+//!
+//! // A pendulum: a point mass on a massless rod of length l, angle phi from the vertical.
+//! let mut sys = System::new("pendulum", "Simple pendulum");
+//! let m = sys.add_parameter("m", 1.0, "kg", "Mass").unwrap();
+//! let l = sys.add_parameter("l", 0.5, "m", "Length").unwrap();
+//! let g = sys.add_parameter("g", 9.81, "m/s^2", "Gravity").unwrap();
+//! let phi = sys.add_coordinate("phi", "rad", "Angle").unwrap();
+//! let ex = &mut sys.exprs;
+//! let (s, c) = (ex.sin(phi), ex.cos(phi));
+//! let x = ex.mul2(l, s);
+//! let y = ex.mul2(l, c);
+//! let y = ex.neg(y);
+//! let down = ex.neg(g);
+//! let zero = ex.zero();
+//! sys.set_gravity([zero, down]);
+//! sys.add_body(Body {
+//!     name: "bob".into(),
+//!     mass: m,
+//!     inertia: None,
+//!     position: [x, y],
+//!     angle: None,
+//!     description: String::new(),
+//! })
+//! .unwrap();
+//! let eq = lagrange(&sys).unwrap();
+//! let ex = &eq.system.exprs;
+//! assert_eq!(ex.to_text(eq.mass_matrix[0][0]), "l^2*m");
+//! assert_eq!(ex.to_text(eq.forcing[0]), "-g*l*m*sin(phi)");
+//! ```
+#![warn(missing_docs)]
+
+mod check;
+mod equations;
+mod error;
+mod lagrange;
+mod system;
+
+pub use equations::{
+    BodyTerms, BodyTorque, Derivation, Equations, LagrangeTerms, LoadTerms, Method, PointForce,
+};
+pub use error::MechError;
+pub use lagrange::lagrange;
+pub use system::{Body, Definition, Load, LoadKind, Parameter, Quantity, System};

@@ -1,0 +1,16 @@
+//! # eom-model: the model file format
+//!
+//! A model file is TOML with expressions as strings in eom-sym's syntax (the reference is
+//! `models/README.md`). [`load_file`] and [`load_str`] turn it into an
+//! [`eom_mech::System`], or into a [`ModelError`] that lists every problem with its line
+//! and column, pointing inside expression strings where the problem is.
+#![warn(missing_docs)]
+
+mod diag;
+mod load;
+mod names;
+mod raw;
+pub mod units;
+
+pub use diag::{Diagnostic, ModelError, line_col};
+pub use load::{load_file, load_str};

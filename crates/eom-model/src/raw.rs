@@ -1,0 +1,86 @@
+//! The file as written: serde structures with the span of every value, before validation.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+pub(crate) type Text = Spanned<String>;
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawModel {
+    pub name: Text,
+    pub title: Option<Text>,
+    pub description: Option<Text>,
+    pub gravity: Option<Spanned<Vec<Text>>>,
+    #[serde(default)]
+    pub parameters: Vec<Spanned<RawParameter>>,
+    #[serde(default)]
+    pub coordinates: Vec<Spanned<RawQuantity>>,
+    #[serde(default)]
+    pub inputs: Vec<Spanned<RawQuantity>>,
+    #[serde(default)]
+    pub definitions: Vec<Spanned<RawDefinition>>,
+    #[serde(default)]
+    pub bodies: Vec<Spanned<RawBody>>,
+    #[serde(default)]
+    pub loads: Vec<Spanned<RawLoad>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawParameter {
+    pub name: Text,
+    pub value: Spanned<f64>,
+    pub unit: Option<Text>,
+    pub description: Option<Text>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawQuantity {
+    pub name: Text,
+    pub unit: Option<Text>,
+    pub description: Option<Text>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawDefinition {
+    pub name: Text,
+    pub value: Text,
+    pub unit: Option<Text>,
+    pub description: Option<Text>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawBody {
+    pub name: Text,
+    pub mass: Option<Text>,
+    pub inertia: Option<Text>,
+    pub position: Option<Spanned<Vec<Text>>>,
+    pub angle: Option<Text>,
+    pub description: Option<Text>,
+}
+
+/// Every key any load may have; which ones a load needs depends on its `type`.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawLoad {
+    #[serde(rename = "type")]
+    pub kind: Text,
+    pub name: Option<Text>,
+    pub description: Option<Text>,
+    pub on: Option<Text>,
+    pub reaction: Option<Text>,
+    pub torque: Option<Text>,
+    pub radius: Option<Text>,
+    pub force: Option<Spanned<Vec<Text>>>,
+    pub point: Option<Spanned<Vec<Text>>>,
+    pub stiffness: Option<Text>,
+    pub extension: Option<Text>,
+    pub coefficient: Option<Text>,
+    pub rate: Option<Text>,
+    pub coordinate: Option<Text>,
+    pub value: Option<Text>,
+}

@@ -1,0 +1,356 @@
+//! The derivation by Lagrange's equations, step by step, in the paper's order.
+
+use eom_mech::{Equations, LoadTerms};
+use eom_sym::{Exprs, Id};
+
+use crate::doc::Document;
+
+/// LaTeX of an expression.
+fn tex(ex: &Exprs, id: Id) -> String {
+    ex.to_latex(id)
+}
+
+/// A column vector.
+fn vector(ex: &Exprs, v: &[Id]) -> String {
+    let rows: Vec<String> = v.iter().map(|&e| tex(ex, e)).collect();
+    format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", rows.join(" \\\\ "))
+}
+
+/// A matrix.
+fn matrix(ex: &Exprs, m: &[Vec<Id>]) -> String {
+    let rows: Vec<String> =
+        m.iter().map(|r| r.iter().map(|&e| tex(ex, e)).collect::<Vec<_>>().join(" & ")).collect();
+    format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", rows.join(" \\\\ "))
+}
+
+/// A body's name as a subscript.
+fn sub(name: &str) -> String {
+    format!("_{{\\mathrm{{{}}}}}", name.replace('_', "\\_"))
+}
+
+pub(crate) fn lagrange_document(eq: &Equations) -> Document {
+    let sys = &eq.system;
+    let ex = &sys.exprs;
+    let q: Vec<String> = sys.coordinates.iter().map(|c| ex.symbol_latex(c.symbol)).collect();
+    let qd: Vec<String> = eq.velocities.iter().map(|&s| ex.symbol_latex(s)).collect();
+    let mut d = Document { title: format!("{} (`{}`)", sys.title, sys.name), blocks: Vec::new() };
+
+    d.para(format!(
+        "Derivation by Lagrange's equations. The generalized coordinates are {}; the state is $[q, \\dot q]$.",
+        list(&q.iter().map(|s| format!("${s}$")).collect::<Vec<_>>())
+    ));
+
+    d.heading("Parameters");
+    d.table(
+        vec!["Symbol".into(), "Value".into(), "Unit".into(), "Description".into()],
+        sys.parameters
+            .iter()
+            .map(|p| {
+                vec![
+                    format!("${}$", ex.symbol_latex(p.quantity.symbol)),
+                    format!("{}", p.value),
+                    p.quantity.unit.clone(),
+                    p.quantity.description.clone(),
+                ]
+            })
+            .collect(),
+    );
+
+    d.heading("Coordinates and inputs");
+    let mut rows: Vec<Vec<String>> = sys
+        .coordinates
+        .iter()
+        .map(|c| {
+            vec![
+                format!("${}$", ex.symbol_latex(c.symbol)),
+                "coordinate".into(),
+                c.unit.clone(),
+                c.description.clone(),
+            ]
+        })
+        .collect();
+    rows.extend(sys.inputs.iter().map(|u| {
+        vec![
+            format!("${}$", ex.symbol_latex(u.symbol)),
+            "input".into(),
+            u.unit.clone(),
+            u.description.clone(),
+        ]
+    }));
+    d.table(vec!["Symbol".into(), "Kind".into(), "Unit".into(), "Description".into()], rows);
+
+    if !sys.definitions.is_empty() {
+        d.heading("Definitions and constraints");
+        for def in &sys.definitions {
+            let name = latex_name(ex, &def.name);
+            let what = if def.description.is_empty() {
+                String::new()
+            } else {
+                format!(": {}", def.description)
+            };
+            d.para(format!("${name} = {}${what}.", tex(ex, def.value)));
+        }
+    }
+
+    d.heading("Loads");
+    for l in &eq.derivation.loads {
+        d.para(assumption(ex, l));
+    }
+
+    d.heading("Positions");
+    d.para("Centre-of-mass positions and angles of the bodies (eq. 1):".to_string());
+    let mut lines = Vec::new();
+    for b in &eq.derivation.bodies {
+        lines.push(format!("\\boldsymbol{{r}}{} &= {}", sub(&b.name), vector(ex, &b.position)));
+        if let Some(a) = b.angle {
+            lines.push(format!("\\theta{} &= {}", sub(&b.name), tex(ex, a)));
+        }
+    }
+    d.math(lines);
+
+    d.heading("Velocities");
+    let mut lines = Vec::new();
+    for b in &eq.derivation.bodies {
+        lines.push(format!(
+            "\\dot{{\\boldsymbol{{r}}}}{} &= {}",
+            sub(&b.name),
+            vector(ex, &b.velocity)
+        ));
+        if let Some(w) = b.angular_velocity {
+            lines.push(format!("\\omega{} &= {}", sub(&b.name), tex(ex, w)));
+        }
+    }
+    d.math(lines);
+
+    d.heading("Kinetic energy");
+    d.para("$K = \\sum_b \\tfrac12 m_b\\, \\dot{\\boldsymbol{r}}_b^2 + \\tfrac12 \\Theta_b\\, \\omega_b^2$ (eq. 12):".to_string());
+    let mut lines: Vec<String> = eq
+        .derivation
+        .bodies
+        .iter()
+        .map(|b| format!("K{} &= {}", sub(&b.name), tex(ex, b.kinetic_energy)))
+        .collect();
+    lines.push(format!("K &= {}", tex(ex, eq.kinetic_energy)));
+    d.math(lines);
+
+    d.heading("Potential energy");
+    d.para("Gravity, $\\Pi_b = -m_b\\, \\boldsymbol{g} \\cdot \\boldsymbol{r}_b$, and springs (eq. 11):".to_string());
+    let mut lines: Vec<String> = eq
+        .derivation
+        .bodies
+        .iter()
+        .filter(|b| !ex.is_zero(b.potential_energy))
+        .map(|b| format!("\\Pi{} &= {}", sub(&b.name), tex(ex, b.potential_energy)))
+        .collect();
+    for l in &eq.derivation.loads {
+        if let Some(p) = l.potential {
+            lines.push(format!("\\Pi{} &= {}", sub(&l.name), tex(ex, p)));
+        }
+    }
+    lines.push(format!("\\Pi &= {}", tex(ex, eq.potential_energy)));
+    d.math(lines);
+
+    d.heading("Generalized forces");
+    d.para("By virtual work, $Q_i = \\sum_k \\boldsymbol{F}_k^\\mathsf{T} \\frac{\\partial \\boldsymbol{r}_k}{\\partial q_i} + \\sum_j \\tau_j \\frac{\\partial \\theta_j}{\\partial q_i}$ (eq. 10); reaction forces of ideal constraints do no virtual work.".to_string());
+    for l in &eq.derivation.loads {
+        load_section(&mut d, ex, eq, l, &q, &qd);
+    }
+    if eq.derivation.loads.len() != 1 {
+        let lines = q
+            .iter()
+            .zip(&eq.generalized_forces)
+            .map(|(qi, &f)| format!("Q_{{{qi}}} &= {}", tex(ex, f)))
+            .collect();
+        d.para("In total:".to_string());
+        d.math(lines);
+    }
+
+    d.heading("Lagrange's equations");
+    d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9), term by term:".to_string());
+    for (i, t) in eq.derivation.lagrange.iter().enumerate() {
+        d.para(format!("For ${}$:", q[i]));
+        let ddot = ex.symbol_latex(eq.accelerations[i]);
+        let _ = ddot;
+        let mut lines = vec![
+            format!("\\frac{{\\partial K}}{{\\partial {}}} &= {}", qd[i], tex(ex, t.dk_dqd)),
+            format!(
+                "\\frac{{d}}{{dt}} \\frac{{\\partial K}}{{\\partial {}}} &= {}",
+                qd[i],
+                tex(ex, t.ddt_dk_dqd)
+            ),
+            format!("\\frac{{\\partial K}}{{\\partial {}}} &= {}", q[i], tex(ex, t.dk_dq)),
+            format!("\\frac{{\\partial \\Pi}}{{\\partial {}}} &= {}", q[i], tex(ex, t.dpi_dq)),
+            format!("Q_{{{}}} &= {}", q[i], tex(ex, t.generalized_force)),
+        ];
+        let row: Vec<String> = (0..eq.dof())
+            .filter(|&j| !ex.is_zero(eq.mass_matrix[i][j]))
+            .map(|j| {
+                format!(
+                    "\\left({}\\right) {}",
+                    tex(ex, eq.mass_matrix[i][j]),
+                    ex.symbol_latex(eq.accelerations[j])
+                )
+            })
+            .collect();
+        lines.push(format!("{} &= {}", row.join(" + "), tex(ex, eq.forcing[i])));
+        d.math(lines);
+    }
+
+    d.heading("Equations of motion");
+    let qdd: Vec<String> = eq.accelerations.iter().map(|&s| ex.symbol_latex(s)).collect();
+    d.para(format!(
+        "$M(q)\\, \\ddot q = F(q, \\dot q, u)$ with $\\ddot q = [{}]$:",
+        qdd.join(", ")
+    ));
+    let mut lines = vec![
+        format!("M &= {}", matrix(ex, &eq.mass_matrix)),
+        format!("F &= {}", vector(ex, &eq.forcing)),
+    ];
+    if let Some(b) = &eq.input_matrix
+        && !sys.inputs.is_empty()
+    {
+        lines.push(format!("B = \\frac{{\\partial F}}{{\\partial u}} &= {}", matrix(ex, b)));
+    }
+    if !ex.is_zero(eq.dissipation) {
+        lines.push(format!("R &= {}", tex(ex, eq.dissipation)));
+    }
+    d.math(lines);
+    d
+}
+
+/// The physical assumption a load encodes, in words.
+fn assumption(ex: &Exprs, l: &LoadTerms) -> String {
+    match l.kind {
+        "torque" => {
+            let t = &l.torques[0];
+            format!(
+                "`{}`: the torque ${}$ acts on the {} alone; no other body takes a reaction torque.",
+                l.name,
+                tex(ex, t.torque),
+                t.body
+            )
+        }
+        "motor" => {
+            let (a, b) = (&l.torques[0], &l.torques[1]);
+            format!(
+                "`{}`: a motor between the {} and the {}: its torque ${}$ drives the {}, and its reaction ${}$ acts on the {}, which holds the stator.",
+                l.name,
+                a.body,
+                b.body,
+                tex(ex, a.torque),
+                a.body,
+                tex(ex, b.torque),
+                b.body
+            )
+        }
+        "couple" => format!(
+            "`{}`: a force couple on the rim of a body (eq. 13), which is a torque on that body alone.",
+            l.name
+        ),
+        "force" => format!("`{}`: a force applied at a point.", l.name),
+        "spring" => format!("`{}`: a spring, which adds potential energy.", l.name),
+        "damper" => {
+            format!("`{}`: a viscous damper, through a Rayleigh dissipation function.", l.name)
+        }
+        _ => format!("`{}`: a generalized force given directly.", l.name),
+    }
+}
+
+fn load_section(
+    d: &mut Document,
+    ex: &Exprs,
+    eq: &Equations,
+    l: &LoadTerms,
+    q: &[String],
+    qd: &[String],
+) {
+    let qlines = |prefix: &dyn Fn(usize) -> String| -> Vec<String> {
+        (0..q.len())
+            .map(|i| format!("Q_{{{}}} &= {} = {}", q[i], prefix(i), tex(ex, l.generalized[i])))
+            .collect()
+    };
+    match l.kind {
+        "torque" | "motor" => {
+            d.para(assumption(ex, l));
+            let lines = qlines(&|i| {
+                l.torques
+                    .iter()
+                    .map(|t| {
+                        format!(
+                            "\\left({}\\right) \\frac{{\\partial \\theta{}}}{{\\partial {}}}",
+                            tex(ex, t.torque),
+                            sub(&t.body),
+                            q[i]
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" + ")
+            });
+            d.math(lines);
+        }
+        "couple" | "force" => {
+            d.para(format!("{} Its forces and their points of application:", assumption(ex, l)));
+            let mut lines = Vec::new();
+            for (k, f) in l.forces.iter().enumerate() {
+                let n = k + 1;
+                lines.push(format!(
+                    "\\boldsymbol{{F}}_{{{n}}} &= {}, \\quad \\boldsymbol{{r}}_{{{n}}} = {}",
+                    vector(ex, &f.force),
+                    vector(ex, &f.point)
+                ));
+            }
+            lines.extend(qlines(&|i| {
+                (1..=l.forces.len())
+                    .map(|n| format!("\\boldsymbol{{F}}_{{{n}}}^\\mathsf{{T}} \\frac{{\\partial \\boldsymbol{{r}}_{{{n}}}}}{{\\partial {}}}", q[i]))
+                    .collect::<Vec<_>>()
+                    .join(" + ")
+            }));
+            d.math(lines);
+            if l.kind == "couple" {
+                d.para("The couple's forces cancel, but their virtual work does not: it is the torque times the virtual rotation (eq. 14).".to_string());
+            }
+        }
+        "spring" => {
+            d.para(assumption(ex, l));
+            if let Some(p) = l.potential {
+                d.math(vec![format!("\\Pi{} &= {}", sub(&l.name), tex(ex, p))]);
+            }
+        }
+        "damper" => {
+            d.para(format!(
+                "{} It contributes $Q_i = -\\partial R / \\partial \\dot q_i$:",
+                assumption(ex, l)
+            ));
+            let mut lines = Vec::new();
+            if let Some(r) = l.dissipation {
+                lines.push(format!("R{} &= {}", sub(&l.name), tex(ex, r)));
+            }
+            lines.extend(qlines(&|i| format!("-\\frac{{\\partial R}}{{\\partial {}}}", qd[i])));
+            d.math(lines);
+        }
+        _ => {
+            d.para(assumption(ex, l));
+            let lines = (0..q.len())
+                .filter(|&i| !ex.is_zero(l.generalized[i]))
+                .map(|i| format!("Q_{{{}}} &= {}", q[i], tex(ex, l.generalized[i])))
+                .collect();
+            d.math(lines);
+        }
+    }
+    let _ = eq;
+}
+
+/// LaTeX of a name that may not be a symbol (a definition).
+fn latex_name(ex: &Exprs, name: &str) -> String {
+    let mut scratch = ex.clone();
+    let s = scratch.plain(name);
+    scratch.to_latex(s)
+}
+
+fn list(items: &[String]) -> String {
+    match items.len() {
+        0 => String::new(),
+        1 => items[0].clone(),
+        n => format!("{} and {}", items[..n - 1].join(", "), items[n - 1]),
+    }
+}
