@@ -64,7 +64,7 @@ impl Document {
         );
         out.push_str(&format!(
             "\\title{{{}}}\n\\date{{}}\n\\begin{{document}}\n\\maketitle\n",
-            escape(&self.title)
+            prose(&self.title)
         ));
         for b in &self.blocks {
             out.push('\n');
@@ -72,10 +72,10 @@ impl Document {
                 Block::Heading(h) => out.push_str(&format!("\\section*{{{}}}\n", prose(h))),
                 Block::Para(p) => out.push_str(&format!("{}\n", prose(p))),
                 Block::Table(h, rows) => {
-                    out.push_str(&format!(
-                        "\\begin{{tabular}}{{{}}}\n\\hline\n",
-                        "l".repeat(h.len())
-                    ));
+                    // The last column holds prose (descriptions): let it wrap.
+                    let spec =
+                        format!("{}p{{0.45\\textwidth}}", "l".repeat(h.len().saturating_sub(1)));
+                    out.push_str(&format!("\\begin{{tabular}}{{{spec}}}\n\\hline\n"));
                     out.push_str(&format!(
                         "{} \\\\\n\\hline\n",
                         h.iter().map(|c| prose(c)).collect::<Vec<_>>().join(" & ")

@@ -49,7 +49,7 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
                 vec![
                     format!("${}$", ex.symbol_latex(p.quantity.symbol)),
                     format!("{}", p.value),
-                    p.quantity.unit.clone(),
+                    unit(&p.quantity.unit),
                     p.quantity.description.clone(),
                 ]
             })
@@ -82,7 +82,7 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     if !sys.definitions.is_empty() {
         d.heading("Definitions and constraints");
         for def in &sys.definitions {
-            let name = latex_name(ex, &def.name);
+            let name = eom_sym::name_to_latex(&def.name);
             let what = if def.description.is_empty() {
                 String::new()
             } else {
@@ -153,7 +153,7 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     d.heading("Generalized forces");
     d.para("By virtual work, $Q_i = \\sum_k \\boldsymbol{F}_k^\\mathsf{T} \\frac{\\partial \\boldsymbol{r}_k}{\\partial q_i} + \\sum_j \\tau_j \\frac{\\partial \\theta_j}{\\partial q_i}$ (eq. 10); reaction forces of ideal constraints do no virtual work.".to_string());
     for l in &eq.derivation.loads {
-        load_section(&mut d, ex, eq, l, &q, &qd);
+        load_section(&mut d, ex, l, &q, &qd);
     }
     if eq.derivation.loads.len() != 1 {
         let lines = q
@@ -169,8 +169,6 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9), term by term:".to_string());
     for (i, t) in eq.derivation.lagrange.iter().enumerate() {
         d.para(format!("For ${}$:", q[i]));
-        let ddot = ex.symbol_latex(eq.accelerations[i]);
-        let _ = ddot;
         let mut lines = vec![
             format!("\\frac{{\\partial K}}{{\\partial {}}} &= {}", qd[i], tex(ex, t.dk_dqd)),
             format!(
@@ -256,14 +254,7 @@ fn assumption(ex: &Exprs, l: &LoadTerms) -> String {
     }
 }
 
-fn load_section(
-    d: &mut Document,
-    ex: &Exprs,
-    eq: &Equations,
-    l: &LoadTerms,
-    q: &[String],
-    qd: &[String],
-) {
+fn load_section(d: &mut Document, ex: &Exprs, l: &LoadTerms, q: &[String], qd: &[String]) {
     let qlines = |prefix: &dyn Fn(usize) -> String| -> Vec<String> {
         (0..q.len())
             .map(|i| format!("Q_{{{}}} &= {} = {}", q[i], prefix(i), tex(ex, l.generalized[i])))
@@ -337,14 +328,40 @@ fn load_section(
             d.math(lines);
         }
     }
-    let _ = eq;
 }
 
-/// LaTeX of a name that may not be a symbol (a definition).
-fn latex_name(ex: &Exprs, name: &str) -> String {
-    let mut scratch = ex.clone();
-    let s = scratch.plain(name);
-    scratch.to_latex(s)
+/// A unit string as upright math: `kg m^2` → `$\mathrm{kg\,m^{2}}$`.
+fn unit(u: &str) -> String {
+    if u.trim().is_empty() {
+        return String::new();
+    }
+    let mut out = String::new();
+    let mut chars = u.trim().chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '^' => {
+                out.push_str("^{");
+                while let Some(&d) = chars.peek() {
+                    if d.is_ascii_digit() || d == '-' {
+                        out.push(d);
+                        chars.next();
+                    } else {
+                        break;
+                    }
+                }
+                out.push('}');
+            }
+            ' ' | '*' | '·' => {
+                while chars.peek() == Some(&' ') {
+                    chars.next();
+                }
+                out.push_str("\\,");
+            }
+            c if c.is_ascii_alphanumeric() || c == '/' => out.push(c),
+            _ => {}
+        }
+    }
+    format!("$\\mathrm{{{out}}}$")
 }
 
 fn list(items: &[String]) -> String {

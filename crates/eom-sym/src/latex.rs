@@ -299,6 +299,16 @@ fn func_latex(f: Func) -> &'static str {
     }
 }
 
+/// A plain name (not a derivative) as LaTeX, the way [`Exprs::symbol_latex`] writes it:
+/// `Theta_r` → `\Theta_{r}`, `psi` → `\psi`.
+pub fn name_to_latex(name: &str) -> String {
+    let (head, sub) = name_latex(name);
+    match sub {
+        Some(s) => format!("{head}_{{{s}}}"),
+        None => head,
+    }
+}
+
 /// A name as (main part, subscript).
 fn name_latex(name: &str) -> (String, Option<String>) {
     let identifier = name.starts_with(|c: char| c.is_ascii_alphabetic())

@@ -43,6 +43,7 @@ mod text;
 pub use equiv::{Equivalence, Method};
 pub use error::SymError;
 pub use exprs::Exprs;
+pub use latex::name_to_latex;
 pub use node::{Func, Id, Node};
 pub use number::Rational;
 pub use symbol::{Symbol, SymbolKind};

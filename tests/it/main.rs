@@ -1,0 +1,4 @@
+//! End-to-end tests: model files → equations → reports.
+
+mod models;
+mod paper;
