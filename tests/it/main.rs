@@ -1,4 +1,5 @@
 //! End-to-end tests: model files → equations → reports.
 
+mod malformed;
 mod models;
 mod paper;

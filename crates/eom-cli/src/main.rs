@@ -6,7 +6,11 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod codegen;
 mod derive;
+mod paper;
+mod plot;
+mod simulate;
 mod sym;
 
 #[derive(Parser, Debug)]
@@ -24,14 +28,24 @@ struct Cli {
 enum Command {
     /// Derive the equations of motion of a model file (Lagrange's equations).
     Derive(derive::DeriveArgs),
+    /// Generate the Rust dynamics module of a model file.
+    Codegen(codegen::CodegenArgs),
+    /// Simulate a model file (through the compiled tape: no Rust build needed).
+    Simulate(simulate::SimulateArgs),
+    /// Reproduce the paper: derive both torque models, simulate Fig. 4 and 5, compare.
+    Paper(paper::PaperArgs),
     /// The symbolic calculator: differentiate, simplify, print expressions.
     #[command(subcommand)]
     Sym(sym::SymCommand),
 }
 
-/// Why a command failed. Usage errors (exit 2) are clap's; everything here exits 1.
+/// Why a command failed: usage errors exit 2 (like clap's own), the others 1.
 #[derive(Debug)]
 pub enum Failure {
+    /// A flag's value is wrong (an unknown parameter in `--set`, …).
+    Usage(String),
+    /// Simulation failed (the message carries the time and state).
+    Run(String),
     /// A model file with problems: the rendered diagnostics.
     Model(String),
     /// Anything else.
@@ -80,10 +94,21 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Derive(args) => derive::run(args),
+        Command::Codegen(args) => codegen::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Paper(args) => paper::run(args),
         Command::Sym(cmd) => sym::run(cmd).map_err(Failure::Other),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Usage(text)) => {
+            eprintln!("error: {text}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Run(text)) => {
+            eprintln!("error: {text}");
+            ExitCode::from(1)
+        }
         Err(Failure::Model(text)) => {
             eprintln!("{text}");
             ExitCode::from(1)

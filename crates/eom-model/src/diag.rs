@@ -70,7 +70,11 @@ impl fmt::Display for ModelError {
                 if end_line == line { end_col - 1 } else { text.chars().count() }
             };
             let width = end_in_line.saturating_sub(start).max(1);
-            write!(f, "{:gutter$} | {}{}", "", " ".repeat(start), "^".repeat(width))?;
+            // Tabs before the caret are kept, so that it lines up under the line as shown.
+            let pad: String =
+                text.chars().take(start).map(|c| if c == '\t' { '\t' } else { ' ' }).collect();
+            let pad = format!("{pad:<start$}");
+            write!(f, "{:gutter$} | {pad}{}", "", "^".repeat(width))?;
             if let Some(help) = &d.help {
                 write!(f, "\n{:gutter$} = help: {help}", "")?;
             }

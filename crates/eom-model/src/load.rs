@@ -1,10 +1,10 @@
 //! From the file as written to a checked [`System`], collecting every problem on the way.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 
 use eom_mech::{Body, Load, LoadKind, System};
-use eom_sym::{Exprs, Id, SymError, Symbol};
+use eom_sym::{Exprs, Id, SymError, Symbol, SymbolKind};
 use toml::Spanned;
 
 use crate::diag::{Diagnostic, ModelError, line_col};
@@ -16,19 +16,14 @@ use crate::units::{Dim, dimension, parse_unit};
 pub fn load_str(source: &str, path: &str) -> Result<System, ModelError> {
     let fail =
         |diagnostics| ModelError { path: path.to_string(), text: source.to_string(), diagnostics };
-    let raw: RawModel = match toml::from_str(source) {
-        Ok(raw) => raw,
-        Err(e) => {
-            let span = e.span().unwrap_or(0..0);
-            let message = e.message().trim().to_string();
-            let mut d = Diagnostic::new(message.clone(), span);
-            if message.starts_with("unknown field") {
-                d = d.help("see models/README.md for the keys each table takes");
-            }
-            return Err(fail(vec![d]));
-        }
-    };
+    let (raw, unknown_keys) = parse_raw(source).map_err(fail)?;
     let mut loader = Loader::new(source, &raw);
+    for u in unknown_keys {
+        if let Some(near) = u.near {
+            loader.misspelt.push((u.table, near));
+        }
+        loader.diags.push(u.diagnostic);
+    }
     loader.run(&raw);
     if loader.diags.is_empty() {
         Ok(loader.sys)
@@ -37,6 +32,224 @@ pub fn load_str(source: &str, path: &str) -> Result<System, ModelError> {
         Err(fail(loader.diags))
     }
 }
+
+/// An unknown key of the file.
+struct UnknownKey {
+    diagnostic: Diagnostic,
+    /// The known key it probably misspells.
+    near: Option<String>,
+    /// The span of the table it is in.
+    table: Range<usize>,
+}
+
+/// Reads the TOML into the raw model. An unknown key is reported, dropped and the reading
+/// tried again, so that a misspelt key does not hide the model's other problems.
+fn parse_raw(source: &str) -> Result<(RawModel, Vec<UnknownKey>), Vec<Diagnostic>> {
+    use serde::Deserialize;
+    let mut table =
+        toml::de::DeTable::parse(source).map_err(|e| vec![toml_diagnostic(source, &e)])?;
+    let mut unknown: Vec<UnknownKey> = Vec::new();
+    loop {
+        let e = match RawModel::deserialize(toml::de::Deserializer::from(table.clone())) {
+            Ok(raw) => return Ok((raw, unknown)),
+            Err(e) => e,
+        };
+        let span = e.span().unwrap_or(0..0);
+        let root = table.span();
+        let removed = if e.message().starts_with("unknown field") {
+            remove_key(table.get_mut(), &span, None, root)
+        } else {
+            None
+        };
+        if let Some((name, table_span)) = removed {
+            let before = source.get(..span.start).unwrap_or("").trim_end();
+            let header = if before.ends_with("[[") {
+                Some(("[[", "]]"))
+            } else if before.ends_with('[') {
+                Some(("[", "]"))
+            } else {
+                None
+            };
+            unknown.push(unknown_key(e.message(), span, name, table_span, header));
+            continue;
+        }
+        let d = toml_diagnostic(source, &e);
+        // A missing `torque` after an unknown `torqe` in the same table says it again.
+        let missing = e.message().strip_prefix("missing field ").map(|k| k.trim_matches('`'));
+        let repeated = unknown
+            .iter()
+            .any(|u| u.near.is_some() && u.near.as_deref() == missing && u.table == span);
+        let mut diags: Vec<Diagnostic> = unknown.into_iter().map(|u| u.diagnostic).collect();
+        if !repeated {
+            diags.push(d);
+        }
+        diags.sort_by_key(|d| (d.span.start, d.span.end));
+        return Err(diags);
+    }
+}
+
+/// Removes the key whose name is at `span` from `table` (itself at `at`) or a table inside
+/// it. Returns the name of the array of tables or table it was in (`None`: the top level)
+/// and that table's span, or `None` if there is no such key.
+fn remove_key(
+    table: &mut toml::de::DeTable<'_>,
+    span: &Range<usize>,
+    name: Option<&str>,
+    at: Range<usize>,
+) -> Option<(Option<String>, Range<usize>)> {
+    let found = table.iter().find(|(k, _)| k.span() == *span).map(|(k, _)| k.get_ref().to_string());
+    if let Some(key) = found {
+        table.remove(key.as_str());
+        return Some((name.map(str::to_string), at));
+    }
+    for (k, v) in table.iter_mut() {
+        let v_span = v.span();
+        let inner = match v.get_mut() {
+            toml::de::DeValue::Table(t) => remove_key(t, span, Some(k.get_ref()), v_span),
+            toml::de::DeValue::Array(items) => items.iter_mut().find_map(|item| {
+                let item_span = item.span();
+                match item.get_mut() {
+                    toml::de::DeValue::Table(t) => {
+                        remove_key(t, span, Some(k.get_ref()), item_span)
+                    }
+                    _ => None,
+                }
+            }),
+            _ => None,
+        };
+        if inner.is_some() {
+            return inner;
+        }
+    }
+    None
+}
+
+/// `unknown field `x`, expected one of `a`, `b`` from serde, as a diagnostic that names the
+/// table and suggests the nearest key (`header`: the brackets when the key names a table).
+fn unknown_key(
+    message: &str,
+    span: Range<usize>,
+    table: Option<String>,
+    table_span: Range<usize>,
+    header: Option<(&str, &str)>,
+) -> UnknownKey {
+    let mut quoted = message.split('`').skip(1).step_by(2);
+    let key = quoted.next().unwrap_or("");
+    let known: Vec<&str> = quoted.collect();
+    let (place, keys) = match &table {
+        None => (" at the top level".to_string(), "the top-level keys".to_string()),
+        Some(t) => (format!(" in [[{t}]]"), format!("the keys of [[{t}]]")),
+    };
+    let near = nearest(key, known.iter().copied()).or_else(|| {
+        // `body` for `bodies`
+        let stem = key.trim_end_matches('y');
+        known.iter().copied().find(|k| stem.len() >= 3 && k.starts_with(stem) && k.ends_with('s'))
+    });
+    let list = known.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ");
+    let help = match near {
+        Some(n) => {
+            let (open, close) = header.unwrap_or(("", ""));
+            format!("did you mean `{open}{n}{close}`? {keys} are {list}")
+        }
+        None if known.is_empty() => "this table takes no keys".to_string(),
+        None => format!("{keys} are {list}"),
+    };
+    let message = match header {
+        Some((open, close)) => format!("unknown table `{open}{key}{close}`"),
+        None => format!("unknown key `{key}`{place}"),
+    };
+    UnknownKey {
+        diagnostic: Diagnostic::new(message, span).help(help),
+        near: near.map(str::to_string),
+        table: table_span,
+    }
+}
+
+/// A TOML syntax error or a serde error, with the wording of the model format.
+fn toml_diagnostic(source: &str, e: &toml::de::Error) -> Diagnostic {
+    let span = e.span().unwrap_or(0..0);
+    let message = e.message().trim();
+    let written = source.get(span.clone()).unwrap_or("").trim();
+    if let Some(key) = message.strip_prefix("missing field ") {
+        let key = key.trim_matches('`');
+        let help = match key {
+            "name" if span.start == 0 => {
+                "add `name = \"...\"` at the top: an identifier in snake_case, e.g. `wheel_rod`"
+                    .to_string()
+            }
+            "type" => format!("add `type = \"...\"`: one of {}", LOAD_TYPES.join(", ")),
+            "value" => "add `value = ...`: a parameter's value is a finite number, a definition's an expression string".to_string(),
+            _ => format!("add `{key} = ...`; see models/README.md for the keys each table takes"),
+        };
+        let what = if span.start == 0 { "the model has no" } else { "missing key" };
+        return Diagnostic::new(format!("{what} `{key}`"), span).help(help);
+    }
+    if message == "duplicate key" {
+        return Diagnostic::new(format!("duplicate key `{written}`"), span)
+            .help("a key may be given only once in a table");
+    }
+    if let Some(rest) = message.strip_prefix("invalid type: ") {
+        let (found, expected) = rest.rsplit_once(", expected ").unwrap_or((rest, ""));
+        let found = match found {
+            "map" => "a table",
+            "sequence" => "an array",
+            other => other,
+        };
+        let scalar = !written.starts_with(['[', '{', '"', '\'']);
+        let (expected, help) = match expected {
+            "a string" if scalar && written == "0" => {
+                ("an expression string", Some("expressions are strings: write `\"0\"`".to_string()))
+            }
+            "a string" if scalar => (
+                "an expression string",
+                Some(format!(
+                    "expressions are strings: write `\"{written}\"`, or better the name of a parameter that has this value and a unit"
+                )),
+            ),
+            "a string" => ("an expression string", None),
+            "f64" => {
+                let unquoted = written.trim_matches(['"', '\'']);
+                let help = if unquoted.parse::<f64>().is_ok() {
+                    format!("write the number without quotes: `{unquoted}`")
+                } else {
+                    "a parameter's value is a number in SI units; an expression of other names goes in a [[definitions]] table".to_string()
+                };
+                ("a number", Some(help))
+            }
+            "a sequence" if found == "a table" => (
+                "an array of tables",
+                Some(format!("write `[{written}]`, with double brackets: a model has a list of these")),
+            ),
+            "a sequence" => (
+                "an array",
+                Some("write the vector as an array of two expression strings, e.g. `[\"0\", \"-g\"]`".to_string()),
+            ),
+            other => (other, None),
+        };
+        let d = Diagnostic::new(format!("invalid type: {found}, expected {expected}"), span);
+        return match help {
+            Some(h) => d.help(h),
+            None => d,
+        };
+    }
+    Diagnostic::new(message.to_string(), span)
+}
+
+/// The keys a load of type `kind` takes (`reaction` is optional, the others required).
+fn load_keys(kind: &str) -> Option<&'static [&'static str]> {
+    Some(match kind {
+        "force" => &["force", "point"],
+        "torque" => &["on", "torque", "reaction"],
+        "couple" => &["on", "torque", "radius"],
+        "spring" => &["stiffness", "extension"],
+        "damper" => &["coefficient", "rate"],
+        "generalized" => &["coordinate", "value"],
+        _ => return None,
+    })
+}
+
+/// The `type`s a load may have.
+const LOAD_TYPES: [&str; 6] = ["force", "torque", "couple", "spring", "damper", "generalized"];
 
 /// Loads a model file.
 pub fn load_file(path: &std::path::Path) -> Result<System, ModelError> {
@@ -63,6 +276,16 @@ struct Loader<'a> {
     dims: HashMap<Symbol, Dim>,
     /// Names in declaration order, for hints.
     known: Vec<String>,
+    /// Unknown keys, as the span of their table and the known key each probably misspells.
+    misspelt: Vec<(Range<usize>, String)>,
+    /// Definitions whose value has an error: a use of one is not reported again.
+    broken: HashSet<String>,
+    /// The definition whose value is being read.
+    current: Option<String>,
+    /// Every definition of the file and where its name is, for "defined below" hints.
+    all_definitions: Vec<(String, Range<usize>)>,
+    /// Every body name of the file, for the hint when an expression names a body.
+    body_names: Vec<String>,
 }
 
 impl<'a> Loader<'a> {
@@ -80,7 +303,22 @@ impl<'a> Loader<'a> {
             declared: HashMap::new(),
             dims: HashMap::new(),
             known: Vec::new(),
+            misspelt: Vec::new(),
+            broken: HashSet::new(),
+            current: None,
+            all_definitions: raw
+                .definitions
+                .iter()
+                .map(|d| (d.get_ref().name.get_ref().clone(), d.get_ref().name.span()))
+                .collect(),
+            body_names: raw.bodies.iter().map(|b| b.get_ref().name.get_ref().clone()).collect(),
         }
+    }
+
+    /// Whether the key `key` is missing from the table at `span` only because it is
+    /// misspelt there (already reported as an unknown key).
+    fn misspelt_in(&self, key: &str, span: &Range<usize>) -> bool {
+        self.misspelt.iter().any(|(s, k)| k == key && s == span)
     }
 
     fn error(&mut self, message: impl Into<String>, span: Range<usize>) {
@@ -98,9 +336,12 @@ impl<'a> Loader<'a> {
             let p = p.get_ref();
             let value = *p.value.get_ref();
             if !value.is_finite() {
-                self.error(
-                    format!("the value of `{}` is not a finite number", p.name.get_ref()),
-                    p.value.span(),
+                self.diags.push(
+                    Diagnostic::new(
+                        format!("the value of `{}` is not a finite number", p.name.get_ref()),
+                        p.value.span(),
+                    )
+                    .help("a parameter's value is a finite number in SI units"),
                 );
             }
             if let Some(name) = self.declare_name(&p.name, "parameter") {
@@ -136,7 +377,8 @@ impl<'a> Loader<'a> {
                 }
             }
         }
-        if raw.coordinates.is_empty() {
+        // (not when a misspelt `[[coordinate]]` is reported)
+        if raw.coordinates.is_empty() && !self.misspelt.iter().any(|(_, k)| k == "coordinates") {
             self.diags.push(
                 Diagnostic::new("the model has no coordinates", raw.name.span())
                     .help("add a [[coordinates]] table with a name, unit and description"),
@@ -144,14 +386,25 @@ impl<'a> Loader<'a> {
         }
         for d in &raw.definitions {
             let d = d.get_ref();
+            self.current = Some(d.name.get_ref().clone());
             let value = self.expr(&d.value);
-            if let Some(name) = self.declare_name(&d.name, "definition")
+            self.current = None;
+            let declared = self.declare_name(&d.name, "definition");
+            if let (Some(name), None) = (&declared, value) {
+                self.broken.insert(name.clone());
+            }
+            if let Some(name) = declared
                 && let Some(value) = value
             {
                 if let Some(unit) = self.unit(d.unit.as_ref()) {
-                    self.expect_dim(value, unit.1, &d.value, &format!("definition `{name}`"));
+                    self.expect_dim(
+                        value,
+                        unit.1,
+                        &d.value,
+                        &format!("the value of definition `{name}`"),
+                    );
                 } else {
-                    self.check_consistent(value, &d.value);
+                    self.check_consistent(value, &d.value, &format!("definition `{name}`"));
                 }
                 self.defs.insert(name.clone(), value);
                 let _ = self.sys.add_definition(&name, value, &text(&d.description));
@@ -173,8 +426,12 @@ impl<'a> Loader<'a> {
         for b in &raw.bodies {
             self.body(b, &mut body_spans);
         }
-        if raw.bodies.is_empty() {
-            self.error("the model has no bodies", raw.name.span());
+        // (not when a misspelt `[[bodie]]` is reported)
+        if raw.bodies.is_empty() && !self.misspelt.iter().any(|(_, k)| k == "bodies") {
+            self.diags.push(
+                Diagnostic::new("the model has no bodies", raw.name.span())
+                    .help("add a [[bodies]] table with a name, mass and position"),
+            );
         }
         for (k, l) in raw.loads.iter().enumerate() {
             self.load(l, k + 1, &body_spans);
@@ -217,7 +474,19 @@ impl<'a> Loader<'a> {
         match parse_unit(t.get_ref()) {
             Ok(d) => Some((t.get_ref().clone(), d)),
             Err(e) => {
-                self.error(format!("invalid unit `{}`: {e}", t.get_ref()), t.span());
+                let written = t.get_ref().trim();
+                let (what, hint) =
+                    e.split_once("; ").map_or((e.as_str(), None), |(w, h)| (w, Some(h)));
+                let message = if what == format!("unknown unit `{written}`") {
+                    what.to_string()
+                } else {
+                    format!("invalid unit `{written}`: {what}")
+                };
+                let help = hint.map_or_else(
+                    || "a unit multiplies kg, m, s, N, J, W, Hz, Pa, rad or 1, with integer powers, and divides with `/`: e.g. `kg m^2`, `m/s^2`, `N m`".to_string(),
+                    str::to_string,
+                );
+                self.diags.push(Diagnostic::new(message, t.span()).help(help));
                 None
             }
         }
@@ -229,15 +498,18 @@ impl<'a> Loader<'a> {
         }
     }
 
-    /// Byte offset in the file of the first character inside a string value.
-    fn inner_start(&self, t: &Text) -> usize {
-        let span = t.span();
-        let raw = &self.src[span.clone()];
-        if raw.starts_with("\"\"\"") || raw.starts_with("'''") {
-            let after = span.start + 3;
-            if self.src[after..].starts_with('\n') { after + 1 } else { after }
-        } else {
-            span.start + 1
+    /// The byte offset in the file of byte `offset` of a string value's text, following
+    /// escapes and line-ending backslashes.
+    fn source_offset(&self, t: &Text, offset: usize) -> usize {
+        let map = string_map(self.src, t.span(), t.get_ref(), false)
+            .or_else(|| string_map(self.src, t.span(), t.get_ref(), true));
+        match map {
+            Some(map) => match map.binary_search_by_key(&offset, |p| p.0) {
+                Ok(k) => map[k].1,
+                Err(k) => map[k.saturating_sub(1)].1,
+            },
+            // Not a string as expected: take the text as written after one quote.
+            None => (t.span().start + 1 + offset).min(t.span().end),
         }
     }
 
@@ -247,35 +519,70 @@ impl<'a> Loader<'a> {
         let result = self.sys.exprs.parse_with(t.get_ref(), &mut |ex: &mut Exprs, name: &str| {
             defs.get(name).copied().or_else(|| ex.lookup(name).map(|s| ex.sym(s)))
         });
-        match result {
-            Ok(id) => Some(id),
-            Err(e) => {
-                let base = self.inner_start(t);
-                let (message, span, help) = match e {
-                    SymError::UnknownSymbol { name, span } => {
-                        let help = nearest(&name, self.known.iter().map(String::as_str))
-                            .map(|n| format!("did you mean `{n}`?"))
-                            .or_else(|| {
-                                self.sys.bodies.iter().any(|b| b.name == name).then(|| {
-                                    format!("`{name}` is a body; expressions use parameters, coordinates, inputs and definitions")
-                                })
-                            })
-                            .unwrap_or_else(|| "declare it as a parameter, coordinate, input or definition".to_string());
-                        (format!("unknown symbol `{name}`"), span, Some(help))
-                    }
-                    SymError::Parse { message, span } => (message, span, None),
-                    other => (other.to_string(), 0..t.get_ref().len(), None),
-                };
-                let span = (base + span.start)
-                    ..(base + span.end.max(span.start + 1)).min(t.span().end.max(base + 1));
-                let mut d = Diagnostic::new(message, span);
-                if let Some(h) = help {
-                    d = d.help(h);
-                }
-                self.diags.push(d);
-                None
+        let e = match result {
+            Ok(id) => return Some(id),
+            Err(e) => e,
+        };
+        let (message, span, help) = match e {
+            SymError::UnknownSymbol { name, .. } if self.broken.contains(&name) => {
+                return None; // its definition's error is reported
             }
+            SymError::UnknownSymbol { name, span } => {
+                let later = self.all_definitions.iter().find(|(n, _)| *n == name);
+                let help = if self.current.as_deref() == Some(name.as_str()) {
+                    format!("a definition cannot use itself: `{name}` is not known yet here")
+                } else if let Some((_, at)) = later.filter(|_| !self.declared.contains_key(&name)) {
+                    let (line, _) = line_col(self.src, at.start);
+                    format!(
+                        "`{name}` is defined below, at line {line}; a definition may only use names declared above it"
+                    )
+                } else if let Some(n) = nearest(&name, self.known.iter().map(String::as_str)) {
+                    format!("did you mean `{n}`?")
+                } else if self.body_names.contains(&name) {
+                    format!(
+                        "`{name}` is a body; expressions use parameters, coordinates, inputs and definitions"
+                    )
+                } else {
+                    "declare it as a parameter, coordinate, input or definition".to_string()
+                };
+                (format!("unknown symbol `{name}`"), span, Some(help))
+            }
+            SymError::Parse { message, span } => {
+                let help = message
+                    .starts_with("unknown function")
+                    .then(|| t.get_ref().get(span.clone()))
+                    .flatten()
+                    .and_then(|f| nearest(f, RESERVED.iter().copied()))
+                    .map(|n| format!("did you mean `{n}`?"))
+                    .or_else(|| {
+                        t.get_ref().trim().is_empty().then(|| {
+                            "the string is empty: write an expression of the parameters, coordinates, inputs and definitions".to_string()
+                        })
+                    });
+                (self.locate_bytes(t, &message), span, help)
+            }
+            other => (other.to_string(), 0..t.get_ref().len(), None),
+        };
+        let start = self.source_offset(t, span.start);
+        let end = self.source_offset(t, span.end).max(start + 1).min(t.span().end.max(start + 1));
+        let mut d = Diagnostic::new(message, start..end);
+        if let Some(h) = help {
+            d = d.help(h);
         }
+        self.diags.push(d);
+        None
+    }
+
+    /// The parser names places as "at byte N" of the expression; in the file they are a
+    /// line and a column.
+    fn locate_bytes(&self, t: &Text, message: &str) -> String {
+        const AT: &str = " at byte ";
+        let Some(k) = message.find(AT) else { return message.to_string() };
+        let rest = &message[k + AT.len()..];
+        let digits = rest.len() - rest.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+        let Ok(offset) = rest[..digits].parse::<usize>() else { return message.to_string() };
+        let (line, col) = line_col(self.src, self.source_offset(t, offset));
+        format!("{} at line {line}, column {col}{}", &message[..k], &rest[digits..])
     }
 
     /// A vector of exactly two expressions.
@@ -303,11 +610,20 @@ impl<'a> Loader<'a> {
         dimension(&self.sys.exprs, e, &|s| self.dims.get(&s).copied())
     }
 
-    fn check_consistent(&mut self, e: Id, t: &Text) -> Option<Dim> {
+    /// The dimension of `e` (`None`: not all units known), reporting terms of a sum or a
+    /// function's argument whose units do not add up; `what` names `e` in the hint.
+    fn check_consistent(&mut self, e: Id, t: &Text, what: &str) -> Option<Dim> {
         match self.dim_of(e) {
             Ok(d) => d,
             Err(m) => {
-                self.error(m.message, t.span());
+                let help = if m.message.starts_with("units do not add up") {
+                    format!("in {what}: every term of a sum must have the same unit")
+                } else {
+                    format!(
+                        "in {what}: a function's argument must be dimensionless, e.g. an angle in rad"
+                    )
+                };
+                self.diags.push(Diagnostic::new(m.message, t.span()).help(help));
                 None
             }
         }
@@ -315,21 +631,22 @@ impl<'a> Loader<'a> {
 
     /// Checks that `e` has dimension `want` (where all its units are known).
     fn expect_dim(&mut self, e: Id, want: Dim, t: &Text, what: &str) {
-        if self.sys.exprs.is_zero(e) {
+        // A bare number (`mass = "2"`) carries no unit, like a parameter without one: it
+        // is not checked. Numbers inside products are dimensionless factors as usual.
+        if self.sys.exprs.as_num(e).is_some() {
             return;
         }
-        if let Some(d) = self.check_consistent(e, t)
+        if let Some(d) = self.check_consistent(e, t, what)
             && d != want
         {
+            let written = t.get_ref().trim();
+            let help = format!("`{written}` is {d}: check the units of the names it uses");
             self.diags.push(
                 Diagnostic::new(
-                    format!(
-                        "units do not add up: {what} `{}` is {d}, expected {want}",
-                        t.get_ref()
-                    ),
+                    format!("units do not add up: {what} is {d}, expected {want}"),
                     t.span(),
                 )
-                .help("check the units of the parameters and coordinates it uses"),
+                .help(help),
             );
         }
     }
@@ -350,32 +667,55 @@ impl<'a> Loader<'a> {
             return;
         }
         spans.insert(name.clone(), b.name.span());
-        let Some(mass_text) = &b.mass else {
-            self.diags.push(Diagnostic::new(format!("body `{name}` has no mass"), span).help(
+        // Every missing key is reported, then every expression read.
+        let mut complete = true;
+        if b.mass.is_none() && !self.misspelt_in("mass", &span) {
+            self.diags
+                .push(Diagnostic::new(format!("body `{name}` has no mass"), span.clone()).help(
                 "add `mass = \"...\"`: every body needs a mass (an expression of the parameters)",
             ));
-            return;
-        };
-        let mass = self.expr(mass_text);
-        let inertia = b.inertia.as_ref().and_then(|t| self.expr(t).map(|id| (id, t)));
-        let angle = b.angle.as_ref().and_then(|t| self.expr(t).map(|id| (id, t)));
-        let Some(position_text) = &b.position else {
+        }
+        if b.position.is_none() && !self.misspelt_in("position", &span) {
             self.diags.push(
-                Diagnostic::new(format!("body `{name}` has no position"), span)
+                Diagnostic::new(format!("body `{name}` has no position"), span.clone())
                     .help("add `position = [\"x\", \"y\"]`: the centre of mass as expressions of the coordinates"),
             );
-            return;
-        };
-        let position = self.vector(position_text, &format!("the position of body `{name}`"));
-        if b.inertia.is_some() && b.angle.is_none() {
+        }
+        if b.inertia.is_some() && b.angle.is_none() && !self.misspelt_in("angle", &span) {
             self.diags.push(
-                Diagnostic::new(format!("body `{name}` has an inertia but no angle"), span)
+                Diagnostic::new(format!("body `{name}` has an inertia but no angle"), span.clone())
                     .help("add `angle = \"...\"`, or remove the inertia for a point mass"),
             );
+            complete = false;
+        }
+        let mass = b.mass.as_ref().map(|t| (self.expr(t), t));
+        let inertia = b.inertia.as_ref().map(|t| (self.expr(t), t));
+        let angle = b.angle.as_ref().map(|t| (self.expr(t), t));
+        let position = b
+            .position
+            .as_ref()
+            .map(|p| (self.vector(p, &format!("the position of body `{name}`")), p));
+        let (Some((Some(mass), mass_text)), Some((Some(position), position_text))) =
+            (mass, position)
+        else {
+            return;
+        };
+        let (Some(inertia), Some(angle)) = (lift(inertia), lift(angle)) else { return };
+        if !complete {
             return;
         }
-        let (Some(mass), Some(position)) = (mass, position) else { return };
-        if b.inertia.is_some() && inertia.is_none() || b.angle.is_some() && angle.is_none() {
+        // Positions, angles, masses and inertias are functions of the configuration.
+        let mut parts = vec![(mass, mass_text, "mass")];
+        parts.extend(inertia.map(|(i, t)| (i, t, "inertia")));
+        parts.extend(angle.map(|(a, t)| (a, t, "angle")));
+        parts
+            .extend(position.iter().zip(position_text.get_ref()).map(|(&p, t)| (p, t, "position")));
+        let mut configuration = true;
+        for (e, t, what) in parts {
+            configuration &=
+                self.expect_configuration(e, t, &format!("the {what} of body `{name}`"));
+        }
+        if !configuration {
             return;
         }
         self.expect_dim(mass, Dim::MASS, mass_text, &format!("the mass of body `{name}`"));
@@ -398,26 +738,46 @@ impl<'a> Loader<'a> {
         });
     }
 
+    /// Reports a velocity or an input in `e`, which must depend on the coordinates (and
+    /// parameters) only; whether it does.
+    fn expect_configuration(&mut self, e: Id, t: &Text, what: &str) -> bool {
+        let ex = &self.sys.exprs;
+        let found = ex.free_symbols(e).into_iter().find_map(|s| match ex.symbol_kind(s) {
+            SymbolKind::Derivative { order, .. } => Some(match order {
+                1 => format!("the velocity `dot({})`", ex.symbol_name(s)),
+                2 => format!("the acceleration `ddot({})`", ex.symbol_name(s)),
+                n => format!("a time derivative (of order {n}) of `{}`", ex.symbol_name(s)),
+            }),
+            SymbolKind::Input => Some(format!("the input `{}`", ex.symbol_name(s))),
+            _ => None,
+        });
+        let Some(found) = found else { return true };
+        self.diags.push(
+            Diagnostic::new(format!("{what} depends on {found}"), t.span()).help(
+                "masses, inertias, positions and angles are functions of the coordinates and parameters; velocities come in through the kinetic energy and inputs through [[loads]]",
+            ),
+        );
+        false
+    }
+
     fn load(&mut self, l: &Spanned<RawLoad>, index: usize, bodies: &HashMap<String, Range<usize>>) {
         let (span, l) = (l.span(), l.get_ref());
         let kind = l.kind.get_ref().as_str();
-        let keys: &[&str] = match kind {
-            "force" => &["force", "point"],
-            "torque" => &["on", "torque", "reaction"],
-            "couple" => &["on", "torque", "radius"],
-            "spring" => &["stiffness", "extension"],
-            "damper" => &["coefficient", "rate"],
-            "generalized" => &["coordinate", "value"],
-            other => {
-                let known = ["force", "torque", "couple", "spring", "damper", "generalized"];
-                let mut d = Diagnostic::new(format!("unknown load type `{other}`"), l.kind.span());
-                d = d.help(match nearest(other, known) {
-                    Some(n) => format!("did you mean `{n}`? load types are {}", known.join(", ")),
-                    None => format!("load types are {}", known.join(", ")),
-                });
-                self.diags.push(d);
-                return;
-            }
+        let Some(keys) = load_keys(kind) else {
+            let mut d = Diagnostic::new(format!("unknown load type `{kind}`"), l.kind.span());
+            d = d.help(match nearest(kind, LOAD_TYPES) {
+                Some(n) => format!("did you mean `{n}`? load types are {}", LOAD_TYPES.join(", ")),
+                None => format!("load types are {}", LOAD_TYPES.join(", ")),
+            });
+            self.diags.push(d);
+            return;
+        };
+        let takes = {
+            let required: Vec<String> =
+                keys.iter().filter(|&&k| k != "reaction").map(|k| format!("`{k}`")).collect();
+            let optional =
+                if keys.contains(&"reaction") { " and optionally `reaction`" } else { "" };
+            format!("a `{kind}` load takes {}{optional}", required.join(", "))
         };
         // Keys given that this type does not take.
         let present: [(&str, Option<Range<usize>>); 12] = [
@@ -439,34 +799,31 @@ impl<'a> Loader<'a> {
             if let Some(s) = s
                 && !keys.contains(key)
             {
+                let owners: Vec<String> = LOAD_TYPES
+                    .iter()
+                    .filter(|t| load_keys(t).is_some_and(|k| k.contains(key)))
+                    .map(|t| format!("`{t}`"))
+                    .collect();
                 self.diags.push(
                     Diagnostic::new(format!("a `{kind}` load takes no key `{key}`"), s.clone())
                         .help(format!(
-                            "a `{kind}` load takes {}",
-                            keys.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
+                            "{takes}; `{key}` is a key of a {} load",
+                            owners.join(" or ")
                         )),
                 );
                 ok = false;
             }
         }
-        let need = |key: &str, given: bool, diags: &mut Vec<Diagnostic>| {
-            let optional = key == "reaction";
-            if !given && !optional {
-                diags.push(
-                    Diagnostic::new(format!("the `{kind}` load has no `{key}`"), span.clone())
-                        .help(format!(
-                            "a `{kind}` load takes {}",
-                            keys.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
-                        )),
-                );
-                false
-            } else {
-                true
+        for key in keys.iter().filter(|&&k| k != "reaction") {
+            if !present.iter().any(|(k, s)| k == key && s.is_some()) {
+                if !self.misspelt_in(key, &span) {
+                    self.diags.push(
+                        Diagnostic::new(format!("the `{kind}` load has no `{key}`"), span.clone())
+                            .help(takes.clone()),
+                    );
+                }
+                ok = false;
             }
-        };
-        for key in keys {
-            let given = present.iter().any(|(k, s)| k == key && s.is_some());
-            ok &= need(key, given, &mut self.diags);
         }
         if !ok {
             return;
@@ -489,7 +846,7 @@ impl<'a> Loader<'a> {
                         format!("body `{name}` has no angle, so a `{kind}` cannot turn it"),
                         t.span(),
                     )
-                    .help("give the body an `angle`"),
+                    .help("give the body an `angle` (and an `inertia`), or push it with a `force` load"),
                 );
                 return None;
             }
@@ -550,29 +907,29 @@ impl<'a> Loader<'a> {
                 let (Some(c), Some(e)) = (self.expr(a), self.expr(b)) else { return };
                 // ½ k e² is an energy; ½ c v² is a power.
                 let want = if kind == "spring" { Dim::ENERGY } else { Dim::POWER };
-                if let (Ok(Some(dc)), Some(de)) = (self.dim_of(c), self.check_consistent(e, b)) {
-                    let total =
-                        Dim([dc.0[0] + 2 * de.0[0], dc.0[1] + 2 * de.0[1], dc.0[2] + 2 * de.0[2]]);
-                    if total != want {
-                        let what = if kind == "spring" {
-                            "½ k e² is not an energy"
-                        } else {
-                            "½ c v² is not a power"
-                        };
-                        self.diags.push(
-                            Diagnostic::new(
-                                format!(
-                                    "units do not add up: {what} (it is {total}, expected {want})"
-                                ),
-                                span.clone(),
-                            )
-                            .help(format!(
-                                "`{}` is {dc} and `{}` is {de}",
-                                a.get_ref(),
-                                b.get_ref()
-                            )),
-                        );
-                    }
+                let what = format!("the `{kind}` load");
+                let (dc, de) =
+                    (self.check_consistent(c, a, &what), self.check_consistent(e, b, &what));
+                if let (Some(dc), Some(de)) = (dc, de)
+                    && let Some(total) = de.pow(2).and_then(|e2| dc.mul(e2))
+                    && total != want
+                {
+                    let what = if kind == "spring" {
+                        "½ k e² is not an energy"
+                    } else {
+                        "½ c v² is not a power"
+                    };
+                    self.diags.push(
+                        Diagnostic::new(
+                            format!("units do not add up: {what} (it is {total}, expected {want})"),
+                            span.clone(),
+                        )
+                        .help(format!(
+                            "`{}` is {dc} and `{}` is {de}",
+                            a.get_ref(),
+                            b.get_ref()
+                        )),
+                    );
                 }
                 if kind == "spring" {
                     LoadKind::Spring { stiffness: c, extension: e }
@@ -587,12 +944,13 @@ impl<'a> Loader<'a> {
                 let Some(q) =
                     self.sys.coordinates.iter().find(|c| c.name == coordinate).map(|c| c.symbol)
                 else {
-                    let hint =
-                        nearest(&coordinate, self.sys.coordinates.iter().map(|c| c.name.as_str()))
-                            .map_or_else(
-                                || "name one of the model's coordinates".to_string(),
-                                |n| format!("did you mean `{n}`?"),
-                            );
+                    let names = self.sys.coordinates.iter().map(|c| c.name.as_str());
+                    let list =
+                        names.clone().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+                    let hint = match nearest(&coordinate, names) {
+                        Some(n) => format!("did you mean `{n}`? the coordinates are {list}"),
+                        None => format!("the coordinates are {list}"),
+                    };
                     self.diags.push(
                         Diagnostic::new(format!("no coordinate named `{coordinate}`"), ct.span())
                             .help(hint),
@@ -600,10 +958,10 @@ impl<'a> Loader<'a> {
                     return;
                 };
                 let Some(value) = self.expr(vt) else { return };
-                if let Some(dq) = self.dims.get(&q).copied() {
+                if let Some(want) = self.dims.get(&q).and_then(|&dq| Dim::ENERGY.div(dq)) {
                     self.expect_dim(
                         value,
-                        Dim::ENERGY.div(dq),
+                        want,
                         vt,
                         &format!("the generalized force on `{coordinate}`"),
                     );
@@ -627,8 +985,8 @@ impl<'a> Loader<'a> {
 
     /// A coordinate that no body's position or angle depends on.
     fn check_coordinates_move(&mut self, raw: &RawModel) {
-        if raw.bodies.len() != self.sys.bodies.len() {
-            return; // a body had errors; the check would only add noise.
+        if raw.bodies.is_empty() || raw.bodies.len() != self.sys.bodies.len() {
+            return; // no bodies, or a body had errors: the check would only add noise.
         }
         let mut roots = Vec::new();
         for b in &self.sys.bodies {
@@ -656,4 +1014,136 @@ fn sorted_names(bodies: &HashMap<String, Range<usize>>) -> String {
     let mut names: Vec<&String> = bodies.keys().collect();
     names.sort();
     names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+}
+
+/// Where each character of a string value is in the file: pairs (byte offset in `value`,
+/// byte offset in `src`) in order, ending with the end of `value` at the closing quote.
+/// `None` unless reading the TOML string at `span` this way gives exactly `value`
+/// (`crlf`: whether a line break `\r\n` in a multi-line string reads as `\n`).
+fn string_map(
+    src: &str,
+    span: Range<usize>,
+    value: &str,
+    crlf: bool,
+) -> Option<Vec<(usize, usize)>> {
+    let raw = src.get(span.clone())?;
+    let open = ["\"\"\"", "'''", "\"", "'"].into_iter().find(|q| raw.starts_with(q))?;
+    let (basic, multiline) = (open.starts_with('"'), open.len() == 3);
+    let end = span.end.checked_sub(open.len())?;
+    let mut i = span.start + open.len();
+    if multiline {
+        if src.get(i..)?.starts_with("\r\n") {
+            i += 2;
+        } else if src.get(i..)?.starts_with('\n') {
+            i += 1;
+        }
+    }
+    let mut map = Vec::new();
+    let mut out = String::new();
+    while i < end {
+        let rest = src.get(i..end)?;
+        let c = rest.chars().next()?;
+        let (ch, len) = if basic && c == '\\' {
+            let after = &rest[1..];
+            let spaces = after.trim_start_matches([' ', '\t']);
+            if multiline && (spaces.starts_with('\n') || spaces.starts_with("\r\n")) {
+                // A line-ending backslash: it and the whitespace after it are not in the value.
+                i += rest.len() - after.trim_start_matches([' ', '\t', '\r', '\n']).len();
+                continue;
+            }
+            let hex = |n: usize| -> Option<(char, usize)> {
+                let code = u32::from_str_radix(after.get(1..1 + n)?, 16).ok()?;
+                Some((char::from_u32(code)?, 2 + n))
+            };
+            match after.chars().next()? {
+                'b' => ('\u{8}', 2),
+                't' => ('\t', 2),
+                'n' => ('\n', 2),
+                'f' => ('\u{c}', 2),
+                'r' => ('\r', 2),
+                'e' => ('\u{1b}', 2),
+                '"' => ('"', 2),
+                '\\' => ('\\', 2),
+                'x' => hex(2)?,
+                'u' => hex(4)?,
+                'U' => hex(8)?,
+                _ => return None,
+            }
+        } else if multiline && crlf && rest.starts_with("\r\n") {
+            ('\n', 2)
+        } else {
+            (c, c.len_utf8())
+        };
+        map.push((out.len(), i));
+        out.push(ch);
+        i += len;
+    }
+    map.push((out.len(), end));
+    (out == value).then_some(map)
+}
+
+/// `Some(None)` for a key not given, `Some(Some(..))` for one read, `None` for one whose
+/// expression has an error.
+#[allow(clippy::option_option)]
+fn lift(x: Option<(Option<Id>, &Text)>) -> Option<Option<(Id, &Text)>> {
+    match x {
+        None => Some(None),
+        Some((Some(e), t)) => Some(Some((e, t))),
+        Some((None, _)) => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A model whose first position is `x`, with line breaks `eol`.
+    fn model(x: &str, eol: &str) -> String {
+        let text = format!(
+            "name = \"p\"\n[[parameters]]\nname = \"l\"\nvalue = 1\n[[coordinates]]\nname = \"phi\"\n\
+             [[bodies]]\nname = \"bob\"\nmass = \"l\"\nposition = [{x}, \"l\"]\n"
+        );
+        text.replace('\n', eol)
+    }
+
+    /// The caret of the one diagnostic lands on the `$` in the file.
+    #[track_caller]
+    fn caret_on_dollar(x: &str) {
+        for eol in ["\n", "\r\n"] {
+            let source = model(x, eol);
+            let err = load_str(&source, "f.toml").expect_err("`$` is not an expression");
+            assert_eq!(err.diagnostics.len(), 1, "{err}");
+            let d = &err.diagnostics[0];
+            assert_eq!(d.message, "unexpected character `$`", "{err}");
+            assert_eq!(
+                d.span.start,
+                source.find('$').expect("a `$`"),
+                "{x:?} with {eol:?}:\n{err}"
+            );
+        }
+    }
+
+    #[test]
+    fn carets_inside_strings() {
+        caret_on_dollar(r#""l*sin(phi) $""#);
+        caret_on_dollar(r#"'l*sin(phi) $'"#);
+        caret_on_dollar(r#""l*\u0073in(phi) $""#);
+        caret_on_dollar(r#""l*\U00000073in(\t phi) $""#);
+        caret_on_dollar(r#""l*sin(phi)\t\u0020 $""#);
+        caret_on_dollar("\"\"\"\nl*sin(phi)\n  + $\"\"\"");
+        caret_on_dollar("'''\nl*sin(phi)\n  + $'''");
+        caret_on_dollar("\"\"\"l*\\\n     sin(phi) \\  \n\n  + $\"\"\"");
+        caret_on_dollar("\"\"\"l*\\u0073in(phi)\n\\t+ $\"\"\"");
+    }
+
+    #[test]
+    fn places_named_by_line_and_column() {
+        let source = model("\"\"\"\nl*sin(\nphi + 1\"\"\"", "\n");
+        let err = load_str(&source, "f.toml").expect_err("unclosed");
+        assert!(
+            err.diagnostics[0].message.contains("opened at line 11, column 6"),
+            "{}",
+            err.diagnostics[0].message
+        );
+    }
 }

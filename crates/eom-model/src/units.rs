@@ -27,14 +27,23 @@ impl Dim {
     /// W.
     pub const POWER: Dim = Dim([1, 2, -3]);
 
-    fn mul(self, o: Dim) -> Dim {
-        Dim([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2]])
+    // `None` when an exponent overflows (only absurd units such as `m^2147483647 m` do).
+    pub(crate) fn mul(self, o: Dim) -> Option<Dim> {
+        Some(Dim([
+            self.0[0].checked_add(o.0[0])?,
+            self.0[1].checked_add(o.0[1])?,
+            self.0[2].checked_add(o.0[2])?,
+        ]))
     }
-    fn pow(self, n: i32) -> Option<Dim> {
+    pub(crate) fn pow(self, n: i32) -> Option<Dim> {
         Some(Dim([self.0[0].checked_mul(n)?, self.0[1].checked_mul(n)?, self.0[2].checked_mul(n)?]))
     }
-    pub(crate) fn div(self, o: Dim) -> Dim {
-        Dim([self.0[0] - o.0[0], self.0[1] - o.0[1], self.0[2] - o.0[2]])
+    pub(crate) fn div(self, o: Dim) -> Option<Dim> {
+        Some(Dim([
+            self.0[0].checked_sub(o.0[0])?,
+            self.0[1].checked_sub(o.0[1])?,
+            self.0[2].checked_sub(o.0[2])?,
+        ]))
     }
 }
 
@@ -96,9 +105,9 @@ pub fn parse_unit(text: &str) -> Result<Dim, String> {
                     return Err(format!("unknown unit `{other}`{hint}"));
                 }
             };
-            part_dim = part_dim.mul(base.pow(exp).ok_or("exponent too large")?);
+            part_dim = base.pow(exp).and_then(|b| part_dim.mul(b)).ok_or("exponent too large")?;
         }
-        dim = if k == 0 { part_dim } else { dim.div(part_dim) };
+        dim = if k == 0 { part_dim } else { dim.div(part_dim).ok_or("exponent too large")? };
     }
     Ok(dim)
 }
@@ -122,7 +131,7 @@ pub fn dimension(
         Node::Num(_) => Some(Dim::ONE),
         Node::Sym(s) => match ex.symbol_kind(*s) {
             SymbolKind::Derivative { of: q, order } => {
-                of(q).map(|d| d.div(Dim([0, 0, order as i32])))
+                of(q).and_then(|d| d.div(Dim([0, 0, order as i32])))
             }
             _ => of(*s),
         },
@@ -152,7 +161,10 @@ pub fn dimension(
             let mut d = Dim::ONE;
             for &f in fs.iter() {
                 match dimension(ex, f, of)? {
-                    Some(x) => d = d.mul(x),
+                    Some(x) => match d.mul(x) {
+                        Some(p) => d = p,
+                        None => return Ok(None),
+                    },
                     None => return Ok(None),
                 }
             }
@@ -213,5 +225,7 @@ mod tests {
         check("m s^-1", [0, 1, -1]);
         assert!(parse_unit("mm").unwrap_err().contains("use m"));
         assert!(parse_unit("furlong").is_err());
+        assert!(parse_unit("m^2147483647 m").is_err());
+        assert!(parse_unit("m^-2147483648/m").is_err());
     }
 }

@@ -1,0 +1,291 @@
+//! `eom simulate MODEL`: integrate a model file through the compiled tape.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, ValueEnum};
+use eom_sim::{Constant, Dopri5, FixedStep, Solution};
+use eom_tape::TapeModel;
+use serde_json::json;
+
+use crate::{Failure, load_model};
+
+#[derive(Args, Debug, Clone)]
+pub struct SimulateArgs {
+    /// The model file (TOML).
+    pub model: PathBuf,
+    #[command(flatten)]
+    pub settings: Settings,
+    /// Output format of the trajectory.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    pub format: Format,
+    /// Write the trajectory to this file instead of standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Plot the coordinates to this file (.svg or .png).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Simulate these models too, with the same settings, and overlay them in the plot.
+    #[arg(long, value_name = "MODEL")]
+    pub compare: Vec<PathBuf>,
+}
+
+/// How to simulate: inputs, parameters, initial state, integrator.
+#[derive(Args, Debug, Clone)]
+pub struct Settings {
+    /// A constant input, NAME=VALUE (a step from t = 0); unset inputs are 0.
+    #[arg(long = "input", value_name = "NAME=VALUE")]
+    pub inputs: Vec<String>,
+    /// Change a parameter, NAME=VALUE.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Initial value of a coordinate or velocity (`phi=0.1`, `phi_dot=0`); others are 0.
+    #[arg(long = "initial", value_name = "NAME=VALUE")]
+    pub initial: Vec<String>,
+    /// End time in seconds.
+    #[arg(long, default_value_t = 2.0)]
+    pub t_end: f64,
+    /// Number of evenly spaced samples, t = 0 and t_end included.
+    #[arg(long, default_value_t = 201)]
+    pub samples: usize,
+    /// The integrator.
+    #[arg(long, value_enum, default_value_t = Integrator::Dopri5)]
+    pub integrator: Integrator,
+    /// Relative tolerance (dopri5).
+    #[arg(long, default_value_t = 1e-9)]
+    pub rtol: f64,
+    /// Absolute tolerance (dopri5).
+    #[arg(long, default_value_t = 1e-12)]
+    pub atol: f64,
+    /// Step size (rk4); by default a tenth of the sample interval.
+    #[arg(long)]
+    pub dt: Option<f64>,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Integrator {
+    /// Adaptive Dormand–Prince 5(4).
+    Dopri5,
+    /// Fixed-step classical Runge–Kutta.
+    Rk4,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum Format {
+    /// `t,<coordinates…>,<coordinate>_dot…`
+    Csv,
+    /// The same data with metadata.
+    Json,
+}
+
+/// One simulated model.
+#[derive(Debug)]
+pub struct Run {
+    /// The model's name.
+    pub name: String,
+    /// Coordinates as (name, unit).
+    pub coordinates: Vec<(String, String)>,
+    /// Parameter values used.
+    pub parameters: Vec<(String, f64)>,
+    /// Input values used.
+    pub inputs: Vec<(String, f64)>,
+    /// The trajectory.
+    pub solution: Solution,
+}
+
+/// Splits `NAME=VALUE`; a malformed one is a usage error.
+fn assignment(text: &str, flag: &str) -> Result<(String, f64), Failure> {
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| Failure::Usage(format!("{flag} `{text}`: expected NAME=VALUE")))?;
+    let value: f64 = value.trim().parse().map_err(|_| {
+        Failure::Usage(format!("{flag} `{text}`: `{}` is not a number", value.trim()))
+    })?;
+    if !value.is_finite() {
+        return Err(Failure::Usage(format!("{flag} `{text}`: the value must be finite")));
+    }
+    Ok((name.trim().to_string(), value))
+}
+
+fn unknown(flag: &str, what: &str, name: &str, known: &[String]) -> Failure {
+    Failure::Usage(format!(
+        "{flag}: the model has no {what} `{name}` (it has {})",
+        known.join(", ")
+    ))
+}
+
+/// Loads, derives and simulates one model file.
+pub fn simulate_model(path: &Path, s: &Settings) -> Result<Run, Failure> {
+    let system = load_model(path)?;
+    let eq = eom_mech::lagrange(&system)
+        .map_err(|e| Failure::Model(format!("{}: {e}", path.display())))?;
+    let mut model = TapeModel::new(&eq).map_err(|e| Failure::Other(e.into()))?;
+    let sys = &eq.system;
+    let parameter_names: Vec<String> =
+        sys.parameters.iter().map(|p| p.quantity.name.clone()).collect();
+    let mut parameters: Vec<(String, f64)> =
+        sys.parameters.iter().map(|p| (p.quantity.name.clone(), p.value)).collect();
+    for a in &s.set {
+        let (name, value) = assignment(a, "--set")?;
+        let slot = parameters
+            .iter_mut()
+            .find(|p| p.0 == name)
+            .ok_or_else(|| unknown("--set", "parameter", &name, &parameter_names))?;
+        slot.1 = value;
+        model.set_parameter(&name, value).map_err(|e| Failure::Usage(e.to_string()))?;
+    }
+    let input_names: Vec<String> = sys.inputs.iter().map(|u| u.name.clone()).collect();
+    let mut inputs: Vec<(String, f64)> = input_names.iter().map(|n| (n.clone(), 0.0)).collect();
+    for a in &s.inputs {
+        let (name, value) = assignment(a, "--input")?;
+        let slot = inputs
+            .iter_mut()
+            .find(|p| p.0 == name)
+            .ok_or_else(|| unknown("--input", "input", &name, &input_names))?;
+        slot.1 = value;
+    }
+    let state_names: Vec<String> = eom_sim::Dynamics::state_names(&model);
+    let mut x0 = vec![0.0; state_names.len()];
+    for a in &s.initial {
+        let (name, value) = assignment(a, "--initial")?;
+        // `dot(x)` is accepted for `x_dot`.
+        let alias =
+            name.strip_prefix("dot(").and_then(|r| r.strip_suffix(')')).map(|q| format!("{q}_dot"));
+        let k = state_names
+            .iter()
+            .position(|n| *n == name || Some(n) == alias.as_ref())
+            .ok_or_else(|| unknown("--initial", "coordinate or velocity", &name, &state_names))?;
+        x0[k] = value;
+    }
+    if !(s.t_end > 0.0 && s.t_end.is_finite()) {
+        return Err(Failure::Usage(format!(
+            "--t-end {}: must be a positive number of seconds",
+            s.t_end
+        )));
+    }
+    if s.samples < 2 {
+        return Err(Failure::Usage("--samples: at least 2 (t = 0 and t_end)".into()));
+    }
+    let u = Constant(inputs.iter().map(|p| p.1).collect());
+    let times: Vec<f64> =
+        (0..s.samples).map(|k| s.t_end * k as f64 / (s.samples - 1) as f64).collect();
+    let solution = match s.integrator {
+        Integrator::Dopri5 => Dopri5::new()
+            .with_rtol(s.rtol)
+            .with_atol(s.atol)
+            .with_sample_times(times)
+            .solve(&model, &u, 0.0, s.t_end, &x0),
+        Integrator::Rk4 => {
+            let interval = s.t_end / (s.samples - 1) as f64;
+            let dt = s.dt.unwrap_or(interval / 10.0);
+            if !(dt > 0.0 && dt.is_finite()) {
+                return Err(Failure::Usage(format!("--dt {dt}: must be a positive step size")));
+            }
+            let every = (interval / dt).ceil().max(1.0) as usize;
+            FixedStep::rk4(interval / every as f64)
+                .with_sample_every(every)
+                .solve(&model, &u, 0.0, s.t_end, &x0)
+        }
+    }
+    .map_err(|e| Failure::Run(format!("{}: {e}", path.display())))?;
+    Ok(Run {
+        name: sys.name.clone(),
+        coordinates: sys.coordinates.iter().map(|c| (c.name.clone(), c.unit.clone())).collect(),
+        parameters,
+        inputs,
+        solution,
+    })
+}
+
+/// The trajectory as CSV: `t,<coordinates…>,<coordinate>_dot…`.
+pub fn csv(run: &Run) -> String {
+    let sol = &run.solution;
+    let mut out = String::from("t");
+    for n in sol.state_names() {
+        out.push(',');
+        out.push_str(n);
+    }
+    out.push('\n');
+    for (k, &t) in sol.times().iter().enumerate() {
+        out.push_str(&format!("{t}"));
+        for v in sol.state(k) {
+            out.push_str(&format!(",{v}"));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The trajectory with metadata, as JSON.
+pub fn json(run: &Run, s: &Settings) -> serde_json::Value {
+    let sol = &run.solution;
+    let stats = sol.stats();
+    let integrator = match s.integrator {
+        Integrator::Dopri5 => json!({"name": "dopri5", "rtol": s.rtol, "atol": s.atol}),
+        Integrator::Rk4 => json!({"name": "rk4", "dt": s.dt}),
+    };
+    let mut integrator = integrator;
+    integrator["statistics"] = json!({
+        "accepted_steps": stats.accepted_steps,
+        "rejected_steps": stats.rejected_steps,
+        "rhs_evaluations": stats.rhs_evals,
+    });
+    let mut columns = vec!["t".to_string()];
+    columns.extend(sol.state_names().iter().cloned());
+    let data: Vec<Vec<f64>> = sol
+        .times()
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| std::iter::once(t).chain(sol.state(k).iter().copied()).collect())
+        .collect();
+    let params: serde_json::Map<String, serde_json::Value> =
+        run.parameters.iter().map(|(n, v)| (n.clone(), json!(v))).collect();
+    let inputs: serde_json::Map<String, serde_json::Value> =
+        run.inputs.iter().map(|(n, v)| (n.clone(), json!(v))).collect();
+    json!({
+        "model": run.name,
+        "parameters": params,
+        "inputs": inputs,
+        "integrator": integrator,
+        "columns": columns,
+        "data": data,
+    })
+}
+
+pub fn run(args: SimulateArgs) -> Result<(), Failure> {
+    for p in [&args.plot].into_iter().flatten() {
+        crate::plot::check_extension(p)?;
+    }
+    let main = simulate_model(&args.model, &args.settings)?;
+    let mut others = Vec::new();
+    for m in &args.compare {
+        others.push(simulate_model(m, &args.settings)?);
+    }
+    let text = match args.format {
+        Format::Csv => csv(&main),
+        Format::Json => {
+            let mut v = json(&main, &args.settings);
+            if !others.is_empty() {
+                v["compare"] = serde_json::Value::Array(
+                    others.iter().map(|o| json(o, &args.settings)).collect(),
+                );
+            }
+            let mut s = serde_json::to_string_pretty(&v).map_err(anyhow::Error::from)?;
+            s.push('\n');
+            s
+        }
+    };
+    if let Some(plot) = &args.plot {
+        let runs: Vec<&Run> = std::iter::once(&main).chain(&others).collect();
+        let title = format!("{} ({})", main.name, describe_inputs(&main));
+        crate::plot::time_histories(plot, &title, &runs)?;
+    }
+    crate::write_output(args.output.as_deref(), &text)
+}
+
+/// `T = 1 N m`-style text of a run's inputs.
+pub fn describe_inputs(run: &Run) -> String {
+    if run.inputs.is_empty() {
+        return "no input".into();
+    }
+    run.inputs.iter().map(|(n, v)| format!("{n} = {v}")).collect::<Vec<_>>().join(", ")
+}

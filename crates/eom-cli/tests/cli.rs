@@ -1,0 +1,158 @@
+//! The `eom` binary end to end: outputs, and exit codes (2 usage, 1 model or run error).
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn eom(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_eom"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("eom runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn simulate_writes_csv_in_model_order() {
+    let o = eom(&[
+        "simulate",
+        "models/wheel_rod.toml",
+        "--input",
+        "T=1",
+        "--t-end",
+        "0.5",
+        "--samples",
+        "6",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    // The head, rounded to 1e-9 so that the last bits of libm do not matter.
+    let head: Vec<String> = text
+        .lines()
+        .take(3)
+        .enumerate()
+        .map(|(k, line)| {
+            if k == 0 {
+                return line.to_string();
+            }
+            line.split(',')
+                .map(|v| format!("{:.9}", v.parse::<f64>().unwrap()))
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect();
+    insta::assert_snapshot!(head.join("\n"), @r"
+    t,x,phi,x_dot,phi_dot
+    0.000000000,0.000000000,0.000000000,0.000000000,0.000000000
+    0.100000000,-0.005197889,-0.008971099,-0.104163870,-0.182260540
+    ");
+    assert_eq!(text.lines().count(), 7);
+}
+
+#[test]
+fn simulate_json_carries_metadata() {
+    let o = eom(&[
+        "simulate",
+        "models/cart_pole.toml",
+        "--format",
+        "json",
+        "--t-end",
+        "0.1",
+        "--samples",
+        "3",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["model"], "cart_pole");
+    assert_eq!(v["columns"], serde_json::json!(["t", "x", "phi", "x_dot", "phi_dot"]));
+    assert_eq!(v["integrator"]["name"], "dopri5");
+    assert!(v["integrator"]["statistics"]["rhs_evaluations"].as_u64().unwrap() > 0);
+    assert_eq!(v["data"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    for (args, message) in [
+        (vec!["simulate", "models/wheel_rod.toml", "--set", "m_q=3"], "no parameter `m_q`"),
+        (
+            vec!["simulate", "models/wheel_rod.toml", "--initial", "theta=0.1"],
+            "no coordinate or velocity `theta`",
+        ),
+        (vec!["simulate", "models/wheel_rod.toml", "--input", "U=1"], "no input `U`"),
+        (vec!["simulate", "models/wheel_rod.toml", "--set", "m_r"], "expected NAME=VALUE"),
+        (vec!["simulate", "models/wheel_rod.toml", "--plot", "out.pdf"], ".svg or .png"),
+        (vec!["simulate", "models/wheel_rod.toml", "--no-such-flag"], "unexpected argument"),
+        (vec!["derive", "models/wheel_rod.toml", "--format", "pdf"], "invalid value"),
+    ] {
+        let o = eom(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked") && !stderr(&o).contains("backtrace"));
+    }
+}
+
+#[test]
+fn model_errors_exit_1_with_the_diagnostic() {
+    let o = eom(&["derive", "tests/malformed/unknown_symbol_near_miss.toml"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("unknown symbol"), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty());
+    let o = eom(&["derive", "models/no_such_model.toml"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("cannot read the model file"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_singular_mass_matrix_is_a_run_error_with_time_and_state() {
+    let o = eom(&[
+        "simulate",
+        "models/wheel_rod.toml",
+        "--set",
+        "m_r=0",
+        "--set",
+        "Theta_r=0",
+        "--t-end",
+        "0.1",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    let e = stderr(&o);
+    assert!(e.contains("t = ") && e.contains("wheel_rod"), "{e}");
+}
+
+#[test]
+fn derive_and_codegen_write_files_atomically() {
+    let dir = std::env::temp_dir().join(format!("eom-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("wheel_rod.rs");
+    let o = eom(&["codegen", "models/wheel_rod.toml", "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(&out).unwrap().contains("pub struct WheelRod<F>"));
+    // A failing command leaves no file behind.
+    let bad = dir.join("bad.md");
+    let o = eom(&[
+        "derive",
+        "tests/malformed/unknown_symbol_near_miss.toml",
+        "-o",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(!bad.exists());
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}

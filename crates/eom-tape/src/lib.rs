@@ -1,0 +1,217 @@
+//! # eom-tape: run any model without compiling Rust
+//!
+//! [`TapeModel`] lowers the mass matrix, forcing and energies of an
+//! [`eom_mech::Equations`] to one [`eom_sym::Tape`] whose inputs are the state, the inputs
+//! and the parameters (so parameters can change without recompiling), and implements
+//! [`eom_sim::Dynamics`]: `ẋ = [q̇, M⁻¹F]`, with `M q̈ = F` solved by a Cholesky
+//! factorization at every call (no allocation per call).
+
+use std::cell::RefCell;
+
+use eom_mech::Equations;
+use eom_sim::Dynamics;
+use eom_sym::{Id, SymError, Symbol, Tape};
+
+/// Why a tape model could not be built or evaluated.
+#[derive(Debug, thiserror::Error)]
+pub enum TapeError {
+    /// The expressions need a symbol the tape does not provide.
+    #[error("cannot compile the model: {0}")]
+    Compile(#[from] SymError),
+    /// No parameter of that name.
+    #[error("no parameter `{name}` (the parameters are {known})")]
+    UnknownParameter {
+        /// The name given.
+        name: String,
+        /// The model's parameters.
+        known: String,
+    },
+    /// The mass matrix is not positive definite at this state.
+    #[error("the mass matrix is singular or not positive definite at t = {t}, state {state:?}")]
+    SingularMassMatrix {
+        /// Time.
+        t: f64,
+        /// State.
+        state: Vec<f64>,
+    },
+}
+
+/// A model evaluated through the compiled tape.
+#[derive(Debug)]
+pub struct TapeModel {
+    tape: Tape,
+    n: usize,
+    nu: usize,
+    names: Vec<String>,
+    input_names: Vec<String>,
+    parameter_names: Vec<String>,
+    /// Tape inputs: state, inputs, parameters.
+    args: RefCell<Vec<f64>>,
+    scratch: RefCell<Vec<f64>>,
+    out: RefCell<Vec<f64>>,
+    work: RefCell<Vec<f64>>,
+}
+
+impl Clone for TapeModel {
+    fn clone(&self) -> Self {
+        TapeModel {
+            tape: self.tape.clone(),
+            n: self.n,
+            nu: self.nu,
+            names: self.names.clone(),
+            input_names: self.input_names.clone(),
+            parameter_names: self.parameter_names.clone(),
+            args: RefCell::new(self.args.borrow().clone()),
+            scratch: RefCell::new(self.scratch.borrow().clone()),
+            out: RefCell::new(self.out.borrow().clone()),
+            work: RefCell::new(self.work.borrow().clone()),
+        }
+    }
+}
+
+impl TapeModel {
+    /// Compiles `eq` with its parameters at the model's values.
+    pub fn new(eq: &Equations) -> Result<TapeModel, TapeError> {
+        let sys = &eq.system;
+        let n = eq.dof();
+        let nu = sys.inputs.len();
+        let mut inputs: Vec<Symbol> = eq.coordinates();
+        inputs.extend(eq.velocities.iter().copied());
+        inputs.extend(eq.inputs());
+        inputs.extend(sys.parameters.iter().map(|p| p.quantity.symbol));
+        let mut outputs: Vec<Id> = eq.mass_matrix.iter().flatten().copied().collect();
+        outputs.extend(eq.forcing.iter().copied());
+        outputs.push(eq.kinetic_energy);
+        outputs.push(eq.potential_energy);
+        let tape = Tape::compile(&sys.exprs, &inputs, &outputs)?;
+        let mut args = vec![0.0; 2 * n + nu];
+        args.extend(sys.parameters.iter().map(|p| p.value));
+        let mut names: Vec<String> = sys.coordinates.iter().map(|c| c.name.clone()).collect();
+        names.extend(sys.coordinates.iter().map(|c| format!("{}_dot", c.name)));
+        Ok(TapeModel {
+            scratch: RefCell::new(tape.new_scratch()),
+            out: RefCell::new(vec![0.0; outputs.len()]),
+            work: RefCell::new(vec![0.0; n * n + n]),
+            tape,
+            n,
+            nu,
+            names,
+            input_names: sys.inputs.iter().map(|u| u.name.clone()).collect(),
+            parameter_names: sys.parameters.iter().map(|p| p.quantity.name.clone()).collect(),
+            args: RefCell::new(args),
+        })
+    }
+
+    /// Sets a parameter's value.
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), TapeError> {
+        let k = self.parameter_names.iter().position(|p| p == name).ok_or_else(|| {
+            TapeError::UnknownParameter {
+                name: name.to_string(),
+                known: self.parameter_names.join(", "),
+            }
+        })?;
+        let base = 2 * self.n + self.nu;
+        self.args.get_mut()[base + k] = value;
+        Ok(())
+    }
+
+    /// Number of coordinates.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// `K + Π` at the state `x`.
+    pub fn energy(&self, x: &[f64]) -> f64 {
+        let u = vec![0.0; self.nu];
+        self.evaluate(x, &u);
+        let out = self.out.borrow();
+        let k = self.n * self.n + self.n;
+        out[k] + out[k + 1]
+    }
+
+    /// Evaluates the tape at (x, u) into `self.out`.
+    fn evaluate(&self, x: &[f64], u: &[f64]) {
+        let mut args = self.args.borrow_mut();
+        args[..2 * self.n].copy_from_slice(x);
+        args[2 * self.n..2 * self.n + self.nu].copy_from_slice(u);
+        self.tape.eval(&args, &mut self.scratch.borrow_mut(), &mut self.out.borrow_mut());
+    }
+
+    /// `q̈` at (x, u), or `None` when `M` is not positive definite there.
+    pub fn accelerations(&self, x: &[f64], u: &[f64], qdd: &mut [f64]) -> bool {
+        self.evaluate(x, u);
+        let out = self.out.borrow();
+        let n = self.n;
+        let mut work = self.work.borrow_mut();
+        let (m, f) = work.split_at_mut(n * n);
+        m.copy_from_slice(&out[..n * n]);
+        f.copy_from_slice(&out[n * n..n * n + n]);
+        if !cholesky_solve(m, f, n) {
+            return false;
+        }
+        qdd.copy_from_slice(f);
+        true
+    }
+}
+
+/// Solves `M y = b` in place (M row-major, overwritten by its Cholesky factor); false when
+/// `M` is not positive definite.
+fn cholesky_solve(m: &mut [f64], b: &mut [f64], n: usize) -> bool {
+    for j in 0..n {
+        let mut d = m[j * n + j];
+        for k in 0..j {
+            d -= m[j * n + k] * m[j * n + k];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        let d = d.sqrt();
+        m[j * n + j] = d;
+        for i in j + 1..n {
+            let mut s = m[i * n + j];
+            for k in 0..j {
+                s -= m[i * n + k] * m[j * n + k];
+            }
+            m[i * n + j] = s / d;
+        }
+    }
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= m[i * n + k] * b[k];
+        }
+        b[i] = s / m[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= m[k * n + i] * b[k];
+        }
+        b[i] = s / m[i * n + i];
+    }
+    true
+}
+
+impl Dynamics for TapeModel {
+    fn n_states(&self) -> usize {
+        2 * self.n
+    }
+    fn n_inputs(&self) -> usize {
+        self.nu
+    }
+    fn rhs(&self, _t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        let n = self.n;
+        dx[..n].copy_from_slice(&x[n..]);
+        if !self.accelerations(x, u, &mut dx[n..]) {
+            // A singular mass matrix: the integrator reports the non-finite derivative
+            // with the time and state.
+            dx[n..].fill(f64::NAN);
+        }
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.names.clone()
+    }
+    fn input_names(&self) -> Vec<String> {
+        self.input_names.clone()
+    }
+}
