@@ -1,5 +1,8 @@
 //! End-to-end tests: model files → equations → reports.
 
+mod generated;
 mod malformed;
 mod models;
+mod newton;
 mod paper;
+mod step_response;

@@ -21,10 +21,24 @@ fn latex_of_every_model() {
     });
 }
 
+/// Runs `check` on every model file (a plain loop: insta's glob is for snapshots).
+fn for_each_model(check: impl Fn(&std::path::Path)) {
+    let mut files: Vec<_> = std::fs::read_dir(eom_tests::root().join("models"))
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 6);
+    for path in files {
+        check(&path);
+    }
+}
+
 /// Every expression string in the JSON output parses back to the very same node.
 #[test]
 fn json_expressions_parse_back() {
-    insta::glob!("../../models", "*.toml", |path| {
+    for_each_model(|path| {
         let eq = derive_path(path);
         let json = eom_report::json(&eq);
         let mut ex = eq.system.exprs.clone();
@@ -50,7 +64,7 @@ fn json_expressions_parse_back() {
 /// The mass matrix is the Hessian of K in the velocities, whichever way it was built.
 #[test]
 fn mass_matrix_is_the_hessian_of_kinetic_energy() {
-    insta::glob!("../../models", "*.toml", |path| {
+    for_each_model(|path| {
         let eq = derive_path(path);
         let mut ex = eq.system.exprs.clone();
         for (i, &vi) in eq.velocities.iter().enumerate() {

@@ -4,6 +4,8 @@ use std::path::{Path, PathBuf};
 
 use eom_mech::Equations;
 
+pub mod paper_eq15;
+
 /// The repository root.
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("tests/ has a parent").to_path_buf()

@@ -13,6 +13,10 @@ pub struct DeriveArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// How to derive: Lagrange's equations, Newton–Euler (free bodies with the reactions
+    /// of the joints and contacts), or both and whether they agree.
+    #[arg(long, value_enum, default_value_t = DeriveMethod::Lagrange)]
+    method: DeriveMethod,
     /// Write to this file instead of standard output.
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -30,19 +34,46 @@ enum Format {
     Json,
 }
 
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum DeriveMethod {
+    /// Lagrange's equations (9).
+    Lagrange,
+    /// Newton–Euler: free bodies, reaction forces, their elimination (eq. 5–8).
+    Newton,
+    /// Both, and the verdict of comparing their M and F.
+    Both,
+}
+
 pub fn run(args: DeriveArgs) -> Result<(), Failure> {
     let system = load_model(&args.model)?;
-    let eq = eom_mech::lagrange(&system)
-        .map_err(|e| Failure::Model(format!("{}: {e}", args.model.display())))?;
-    let out = match args.format {
-        Format::Text => eom_report::text(&eq),
-        Format::Markdown => eom_report::markdown(&eq),
-        Format::Latex => eom_report::latex(&eq),
-        Format::Json => {
-            let mut s = serde_json::to_string_pretty(&eom_report::json(&eq))
-                .map_err(anyhow::Error::from)?;
-            s.push('\n');
-            s
+    let failed = |e: eom_mech::MechError| Failure::Model(format!("{}: {e}", args.model.display()));
+    let json = |v: serde_json::Value| -> Result<String, Failure> {
+        let mut s = serde_json::to_string_pretty(&v).map_err(anyhow::Error::from)?;
+        s.push('\n');
+        Ok(s)
+    };
+    let out = if args.method == DeriveMethod::Both {
+        let l = eom_mech::lagrange(&system).map_err(failed)?;
+        let n = eom_mech::newton(&system).map_err(failed)?;
+        let a = eom_mech::compare(&l, &n);
+        match args.format {
+            Format::Text => eom_report::text_both(&l, &n, &a),
+            Format::Markdown => eom_report::markdown_both(&l, &n, &a),
+            Format::Latex => eom_report::latex_both(&l, &n, &a),
+            Format::Json => json(eom_report::json_both(&l, &n, &a))?,
+        }
+    } else {
+        let eq = if args.method == DeriveMethod::Newton {
+            eom_mech::newton(&system)
+        } else {
+            eom_mech::lagrange(&system)
+        }
+        .map_err(failed)?;
+        match args.format {
+            Format::Text => eom_report::text(&eq),
+            Format::Markdown => eom_report::markdown(&eq),
+            Format::Latex => eom_report::latex(&eq),
+            Format::Json => json(eom_report::json(&eq))?,
         }
     };
     crate::write_output(args.output.as_deref(), &out)

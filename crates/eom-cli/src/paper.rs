@@ -65,6 +65,7 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
          reaction -T on the rod, Q_phi = -T: the paper's b = 1. Same M, same gravity, one load apart.\n"
     );
 
+    let bar = crate::progress(4, "simulating");
     for (fig, torque) in [("fig4", 0.1), ("fig5", 1.0)] {
         let settings = Settings {
             inputs: vec![format!("T={torque}")],
@@ -78,7 +79,9 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
             dt: None,
         };
         let a = simulate_model(&corrected, &settings)?;
+        bar.inc(1);
         let b = simulate_model(&benchmark, &settings)?;
+        bar.inc(1);
         crate::plot::time_histories(
             &args.out_dir.join(format!("{fig}.svg")),
             &format!("Step response, T = {torque} N m, from rest"),
@@ -93,6 +96,7 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
         crate::write_output(Some(&args.out_dir.join(format!("{fig}_{}.csv", b.name))), &csv(&b))?;
         let _ = writeln!(report, "{}", compare(fig, torque, &a, &b));
     }
+    bar.finish_and_clear();
     let _ = writeln!(
         report,
         "What it means: with the torque on the wheel alone, the rod is driven only through the\n\

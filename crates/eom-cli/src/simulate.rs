@@ -255,11 +255,15 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
     for p in [&args.plot].into_iter().flatten() {
         crate::plot::check_extension(p)?;
     }
+    let bar = crate::progress(1 + args.compare.len() as u64, "simulating");
     let main = simulate_model(&args.model, &args.settings)?;
+    bar.inc(1);
     let mut others = Vec::new();
     for m in &args.compare {
         others.push(simulate_model(m, &args.settings)?);
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     let text = match args.format {
         Format::Csv => csv(&main),
         Format::Json => {

@@ -38,7 +38,9 @@ pub fn files_with_stats(
          //! The generated dynamics of every model in `models/`, checked in. `#![no_std]`: the\n\
          //! generated code needs only `core` and `num-traits`. With the `sim` feature each\n\
          //! model also implements `eom_sim::Dynamics` for `f64`.\n\
-         #![no_std]\n#![allow(missing_docs)]\n\n",
+         #![no_std]\n#![allow(missing_docs)]\n\n\
+         // The `Dynamics` impls name std (state names are owned strings).\n\
+         #[cfg(feature = \"sim\")]\nextern crate std;\n\n",
     );
     for model in model_files(root)? {
         let stem = model.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();

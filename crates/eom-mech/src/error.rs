@@ -54,6 +54,136 @@ pub enum MechError {
         /// The configuration, as `name = value` pairs.
         at: String,
     },
+    /// A joint joins a body to itself (or the ground to the ground).
+    #[error(
+        "joint `{joint}` joins `{body}` to itself: a joint is between two different bodies, or a body and the ground"
+    )]
+    JointSameBody {
+        /// The joint.
+        joint: String,
+        /// The body.
+        body: String,
+    },
+    /// A joint or contact has the wrong number of reaction components.
+    #[error("`{of}` has {found} reaction components, expected {expected}")]
+    ReactionArity {
+        /// The joint or contact.
+        of: String,
+        /// How many its kind has.
+        expected: usize,
+        /// How many were given.
+        found: usize,
+    },
+    /// A joint's point does not move with one of its bodies (or either): the joint
+    /// contradicts the model's kinematics.
+    #[error(
+        "joint `{joint}` contradicts the kinematics: its point [{point}] moves with velocity [{point_velocity}], but {}",
+        bodies.iter().map(|(b, v)| format!("{b} gives the material point there the velocity [{v}]")).collect::<Vec<_>>().join(" and ")
+    )]
+    JointInconsistent {
+        /// The joint.
+        joint: String,
+        /// The joint's point, as text.
+        point: String,
+        /// `d/dt` of the point, as text.
+        point_velocity: String,
+        /// Each body the point does not move with (`body `rod`` or `the ground`), and the
+        /// velocity `v + ω × (p − r)` of its material point there, as text.
+        bodies: Vec<(String, String)>,
+    },
+    /// A rolling contact's point moves, or a sliding one's moves along the normal.
+    #[error(
+        "contact `{contact}` contradicts the kinematics: {what}, but the material point of body `{body}` there moves with velocity [{velocity}]"
+    )]
+    ContactSlips {
+        /// The contact.
+        contact: String,
+        /// The body.
+        body: String,
+        /// What the contact requires, in words.
+        what: String,
+        /// The material point's velocity, as text.
+        velocity: String,
+    },
+    /// A contact point whose height changes: the ground is flat.
+    #[error(
+        "contact `{contact}`: the contact point's height `{height}` changes with the motion, but the ground is flat (y constant along it)"
+    )]
+    ContactLeavesGround {
+        /// The contact.
+        contact: String,
+        /// The point's y, as text.
+        height: String,
+    },
+    /// A force load's point does not move with the body it acts on.
+    #[error(
+        "force `{load}` acts on body `{body}` at a point that does not move with it: the point moves with velocity [{point_velocity}], the body's material point there with [{body_velocity}]"
+    )]
+    ForceOffBody {
+        /// The load.
+        load: String,
+        /// The body.
+        body: String,
+        /// `d/dt` of the point, as text.
+        point_velocity: String,
+        /// The body's material point's velocity there, as text.
+        body_velocity: String,
+    },
+    /// Newton–Euler needs to know which body a force acts on.
+    #[error(
+        "force `{load}` does not say which body it acts on; Newton–Euler needs it for the free-body equations: add `on = \"BODY\"` to the load"
+    )]
+    ForceWithoutBody {
+        /// The load.
+        load: String,
+    },
+    /// A load with no free-body form (a generalized force, or a spring or damper that is
+    /// not a torque between two bodies' angles).
+    #[error(
+        "{kind} `{load}` has no free-body form, so Newton–Euler cannot use it: {why}; derive with Lagrange's equations instead"
+    )]
+    NoFreeBodyForm {
+        /// The load.
+        load: String,
+        /// Its kind, in words.
+        kind: String,
+        /// Why, in words.
+        why: String,
+    },
+    /// A mass or inertia that changes with the coordinates: `m r̈ = ΣF` does not hold.
+    #[error(
+        "the {what} of body `{body}` depends on the coordinates; Newton–Euler's m r̈ = ΣF and Θ θ̈ = ΣM need constant masses and inertias"
+    )]
+    VariableMass {
+        /// The body.
+        body: String,
+        /// `mass` or `inertia`.
+        what: String,
+    },
+    /// The free-body equations and the unknowns do not match in number.
+    #[error("{0}")]
+    ReactionCount(String),
+    /// A reaction that the free-body equations do not determine.
+    #[error(
+        "the reaction `{reaction}` is not determined by the free-body equations: no equation left in which it appears; check the joints and contacts"
+    )]
+    ReactionUndetermined {
+        /// The reaction.
+        reaction: String,
+    },
+    /// A reaction that does virtual work on a coordinate: the joint or contact is not
+    /// ideal under the model's kinematics.
+    #[error(
+        "the reaction `{reaction}` of `{of}` does virtual work on coordinate `{coordinate}`: the joint or contact contradicts the kinematics"
+    )]
+    ReactionDoesWork {
+        /// The reaction.
+        reaction: String,
+        /// Its joint or contact.
+        of: String,
+        /// The coordinate.
+        coordinate: String,
+    },
     /// An expression could not be evaluated (a missing value or a division by zero).
     #[error("{0}")]
     Eval(#[from] eom_sym::SymError),

@@ -92,7 +92,8 @@ pub fn lagrange(system: &System) -> Result<Equations, MechError> {
         potential_energy: pi,
         dissipation,
         generalized_forces: generalized,
-        derivation: Derivation { bodies, loads, lagrange },
+        derivation: Derivation { bodies, loads, lagrange, newton: None },
+        reactions: Vec::new(),
         method: Method::Lagrange,
         system: sys,
     };
@@ -101,7 +102,11 @@ pub fn lagrange(system: &System) -> Result<Equations, MechError> {
 }
 
 /// Positions, velocities and energies of each body (eq. 1, 12, 11).
-fn body_terms(ex: &mut Exprs, bodies: &[crate::Body], gravity: [Id; 2]) -> Vec<BodyTerms> {
+pub(crate) fn body_terms(
+    ex: &mut Exprs,
+    bodies: &[crate::Body],
+    gravity: [Id; 2],
+) -> Vec<BodyTerms> {
     let half = ex.num(eom_sym::Rational::frac(1, 2).expect("nonzero"));
     bodies
         .iter()
@@ -142,7 +147,7 @@ fn body_terms(ex: &mut Exprs, bodies: &[crate::Body], gravity: [Id; 2]) -> Vec<B
 }
 
 /// The virtual work of one load, as generalized forces (eq. 10).
-fn load_terms(
+pub(crate) fn load_terms(
     ex: &mut Exprs,
     system: &System,
     load: &Load,
@@ -167,7 +172,7 @@ fn load_terms(
         })
     };
     match &load.kind {
-        LoadKind::Force { force, point } => {
+        LoadKind::Force { force, point, .. } => {
             terms.kind = "force";
             terms.forces.push(PointForce { force: *force, point: *point });
         }
@@ -256,7 +261,11 @@ fn load_terms(
 }
 
 /// `∂F/∂u` when `F` is affine in `u`.
-fn input_matrix(ex: &mut Exprs, forcing: &[Id], inputs: &[Symbol]) -> Option<Vec<Vec<Id>>> {
+pub(crate) fn input_matrix(
+    ex: &mut Exprs,
+    forcing: &[Id],
+    inputs: &[Symbol],
+) -> Option<Vec<Vec<Id>>> {
     let mut b = Vec::with_capacity(forcing.len());
     for &f in forcing {
         let mut row = Vec::with_capacity(inputs.len());

@@ -6,6 +6,12 @@
 //! springs (eq. 11), generalized forces by virtual work (eq. 10, 14), and Lagrange's
 //! equation (9) per coordinate. The [`Derivation`] keeps every intermediate step.
 //!
+//! [`newton`] derives the same `M` and `F` the other way, the paper's section II.A: each
+//! body cut free with the reaction forces of its [`Joint`]s and [`Contact`]s as unknowns,
+//! `m r̈ = ΣF` and `Θ θ̈ = ΣM` (eq. 5, 6), and the reactions eliminated (eq. 7, 8); it also
+//! gives each reaction as an expression of `q`, `q̇` and `u`, and [`compare`] says whether
+//! two derivations agree.
+//!
 //! The paper's point, as code: a torque on the wheel alone and a motor whose stator sits on
 //! the rod are different loads, and they give different equations.
 //!
@@ -46,11 +52,18 @@ mod check;
 mod equations;
 mod error;
 mod lagrange;
+mod newton;
 mod system;
 
 pub use equations::{
-    BodyTerms, BodyTorque, Derivation, Equations, LagrangeTerms, LoadTerms, Method, PointForce,
+    Axis, BodyForce, BodyTerms, BodyTorque, CRAMER_MAX, Derivation, Equations, FreeBody,
+    FreeBodyEquation, FrictionCheck, LagrangeTerms, LoadTerms, Method, NewtonTerms, PointCheck,
+    PointForce, Reaction, ReducedEquation, Substitution,
 };
 pub use error::MechError;
 pub use lagrange::lagrange;
-pub use system::{Body, Definition, Load, LoadKind, Parameter, Quantity, System};
+pub use newton::{Agreement, Constraint, check_constraints, compare, newton};
+pub use system::{
+    Body, Contact, ContactKind, Definition, Joint, JointKind, Load, LoadKind, Parameter, Quantity,
+    ReactionComponent, System, default_reactions,
+};

@@ -3,13 +3,16 @@
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 
-use eom_mech::{Body, Load, LoadKind, System};
+use eom_mech::{
+    Body, Constraint, Contact, ContactKind, Joint, JointKind, Load, LoadKind, MechError,
+    ReactionComponent, System,
+};
 use eom_sym::{Exprs, Id, SymError, Symbol, SymbolKind};
 use toml::Spanned;
 
 use crate::diag::{Diagnostic, ModelError, line_col};
 use crate::names::{RESERVED, is_identifier, is_snake_case, nearest};
-use crate::raw::{RawLoad, RawModel, Text};
+use crate::raw::{RawContact, RawJoint, RawLoad, RawModel, Text};
 use crate::units::{Dim, dimension, parse_unit};
 
 /// Loads a model from its text; `path` names it in diagnostics.
@@ -177,7 +180,14 @@ fn toml_diagnostic(source: &str, e: &toml::de::Error) -> Diagnostic {
                 "add `name = \"...\"` at the top: an identifier in snake_case, e.g. `wheel_rod`"
                     .to_string()
             }
-            "type" => format!("add `type = \"...\"`: one of {}", LOAD_TYPES.join(", ")),
+            "type" => {
+                let types: &[&str] = match written {
+                    "[[joints]]" => &JOINT_TYPES,
+                    "[[contacts]]" => &CONTACT_TYPES,
+                    _ => &LOAD_TYPES,
+                };
+                format!("add `type = \"...\"`: one of {}", types.join(", "))
+            }
             "value" => "add `value = ...`: a parameter's value is a finite number, a definition's an expression string".to_string(),
             _ => format!("add `{key} = ...`; see models/README.md for the keys each table takes"),
         };
@@ -235,10 +245,11 @@ fn toml_diagnostic(source: &str, e: &toml::de::Error) -> Diagnostic {
     Diagnostic::new(message.to_string(), span)
 }
 
-/// The keys a load of type `kind` takes (`reaction` is optional, the others required).
+/// The keys a load of type `kind` takes (those of [`optional_key`] are optional, the
+/// others required).
 fn load_keys(kind: &str) -> Option<&'static [&'static str]> {
     Some(match kind {
-        "force" => &["force", "point"],
+        "force" => &["force", "point", "on"],
         "torque" => &["on", "torque", "reaction"],
         "couple" => &["on", "torque", "radius"],
         "spring" => &["stiffness", "extension"],
@@ -247,6 +258,22 @@ fn load_keys(kind: &str) -> Option<&'static [&'static str]> {
         _ => return None,
     })
 }
+
+/// The optional key of a load of type `kind`: a torque's `reaction`, a force's `on`
+/// (the body it acts on, which Newton–Euler needs).
+fn optional_key(kind: &str) -> Option<&'static str> {
+    match kind {
+        "torque" => Some("reaction"),
+        "force" => Some("on"),
+        _ => None,
+    }
+}
+
+/// The `type`s a joint may have.
+const JOINT_TYPES: [&str; 1] = ["revolute"];
+
+/// The `type`s a contact may have.
+const CONTACT_TYPES: [&str; 2] = ["rolling", "sliding"];
 
 /// The `type`s a load may have.
 const LOAD_TYPES: [&str; 6] = ["force", "torque", "couple", "spring", "damper", "generalized"];
@@ -286,6 +313,16 @@ struct Loader<'a> {
     all_definitions: Vec<(String, Range<usize>)>,
     /// Every body name of the file, for the hint when an expression names a body.
     body_names: Vec<String>,
+    /// The span of the point of each force load in `sys.loads`, by its index there.
+    load_points: Vec<(usize, Range<usize>)>,
+    /// The span of the point of each joint in `sys.joints`, in order.
+    joint_points: Vec<Range<usize>>,
+    /// The span of the point of each contact in `sys.contacts`, in order.
+    contact_points: Vec<Range<usize>>,
+    /// Reaction names given so far, and where.
+    reactions: HashMap<String, Range<usize>>,
+    /// Joint and contact names given so far, and where.
+    constraint_names: HashMap<String, Range<usize>>,
 }
 
 impl<'a> Loader<'a> {
@@ -312,6 +349,11 @@ impl<'a> Loader<'a> {
                 .map(|d| (d.get_ref().name.get_ref().clone(), d.get_ref().name.span()))
                 .collect(),
             body_names: raw.bodies.iter().map(|b| b.get_ref().name.get_ref().clone()).collect(),
+            load_points: Vec::new(),
+            joint_points: Vec::new(),
+            contact_points: Vec::new(),
+            reactions: HashMap::new(),
+            constraint_names: HashMap::new(),
         }
     }
 
@@ -436,7 +478,14 @@ impl<'a> Loader<'a> {
         for (k, l) in raw.loads.iter().enumerate() {
             self.load(l, k + 1, &body_spans);
         }
+        for j in &raw.joints {
+            self.joint(j, &body_spans);
+        }
+        for c in &raw.contacts {
+            self.contact(c, &body_spans);
+        }
         self.check_coordinates_move(raw);
+        self.check_constraints();
     }
 
     /// Validates and records a new name; `None` if it is unusable.
@@ -772,11 +821,11 @@ impl<'a> Loader<'a> {
             self.diags.push(d);
             return;
         };
+        let optional = optional_key(kind);
         let takes = {
             let required: Vec<String> =
-                keys.iter().filter(|&&k| k != "reaction").map(|k| format!("`{k}`")).collect();
-            let optional =
-                if keys.contains(&"reaction") { " and optionally `reaction`" } else { "" };
+                keys.iter().filter(|&&k| Some(k) != optional).map(|k| format!("`{k}`")).collect();
+            let optional = optional.map_or_else(String::new, |k| format!(" and optionally `{k}`"));
             format!("a `{kind}` load takes {}{optional}", required.join(", "))
         };
         // Keys given that this type does not take.
@@ -814,7 +863,7 @@ impl<'a> Loader<'a> {
                 ok = false;
             }
         }
-        for key in keys.iter().filter(|&&k| k != "reaction") {
+        for key in keys.iter().filter(|&&k| Some(k) != optional) {
             if !present.iter().any(|(k, s)| k == key && s.is_some()) {
                 if !self.misspelt_in(key, &span) {
                     self.diags.push(
@@ -856,10 +905,16 @@ impl<'a> Loader<'a> {
             "force" => {
                 let (f, p) =
                     (l.force.as_ref().expect("checked"), l.point.as_ref().expect("checked"));
+                let on = l.on.as_ref().map(|t| body_ref(self, t, false));
                 let (Some(force), Some(point)) =
                     (self.vector(f, "a force"), self.vector(p, "a point"))
                 else {
                     return;
+                };
+                let on = match on {
+                    Some(Some(b)) => Some(b),
+                    Some(None) => return,
+                    None => None,
                 };
                 for (e, t) in force.iter().zip(f.get_ref()) {
                     self.expect_dim(*e, Dim::FORCE, t, "the force");
@@ -867,7 +922,8 @@ impl<'a> Loader<'a> {
                 for (e, t) in point.iter().zip(p.get_ref()) {
                     self.expect_dim(*e, Dim::LENGTH, t, "the point of application");
                 }
-                LoadKind::Force { force, point }
+                self.load_points.push((self.sys.loads.len(), p.span()));
+                LoadKind::Force { force, point, on }
             }
             "torque" | "couple" => {
                 let on_t = l.on.as_ref().expect("checked");
@@ -981,6 +1037,381 @@ impl<'a> Loader<'a> {
             name
         };
         self.sys.add_load(Load { name, description: text(&l.description), kind: load_kind });
+    }
+
+    /// A joint or contact name: an identifier (its reactions are named after it), new.
+    fn constraint_name(&mut self, t: &Text, what: &str) -> Option<String> {
+        let name = t.get_ref().clone();
+        if !is_identifier(&name) {
+            self.diags.push(
+                Diagnostic::new(format!("`{name}` is not a valid {what} name"), t.span())
+                    .help("names are letters, digits and underscores, starting with a letter; the default reaction names are made of it"),
+            );
+            return None;
+        }
+        if let Some(first) = self.constraint_names.get(&name) {
+            let (line, col) = line_col(self.src, first.start);
+            self.diags.push(
+                Diagnostic::new(format!("duplicate joint or contact name `{name}`"), t.span())
+                    .help(format!("`{name}` is first used at line {line}, column {col}")),
+            );
+            return None;
+        }
+        self.constraint_names.insert(name.clone(), t.span());
+        Some(name)
+    }
+
+    /// The contact point or joint point: two expressions of the coordinates, in m.
+    fn constraint_point(&mut self, p: &Spanned<Vec<Text>>, what: &str) -> Option<[Id; 2]> {
+        let point = self.vector(p, &format!("the point of {what}"))?;
+        let mut ok = true;
+        for (e, t) in point.iter().zip(p.get_ref()) {
+            ok &= self.expect_configuration(*e, t, &format!("the point of {what}"));
+        }
+        if !ok {
+            return None;
+        }
+        for (e, t) in point.iter().zip(p.get_ref()) {
+            self.expect_dim(*e, Dim::LENGTH, t, &format!("the point of {what}"));
+        }
+        Some(point)
+    }
+
+    /// The reaction components of a joint or contact: given (`reactions = [...]`, each a
+    /// new name, optionally with a leading `-`) or the defaults `F_<name>_<axis>`.
+    fn reaction_list(
+        &mut self,
+        given: Option<&Spanned<Vec<Text>>>,
+        name_t: &Text,
+        what: &str,
+        axes: &[&str],
+        meaning: &str,
+    ) -> Option<Vec<ReactionComponent>> {
+        let name = name_t.get_ref();
+        let items: Vec<(ReactionComponent, Range<usize>, bool)> = match given {
+            Some(r) => {
+                if r.get_ref().len() != axes.len() {
+                    self.diags.push(
+                        Diagnostic::new(
+                            format!(
+                                "the reactions of {what} must be {} name{}, found {}",
+                                axes.len(),
+                                if axes.len() == 1 { "" } else { "s" },
+                                r.get_ref().len()
+                            ),
+                            r.span(),
+                        )
+                        .help(format!("name {meaning}")),
+                    );
+                    return None;
+                }
+                r.get_ref()
+                    .iter()
+                    .map(|t| (ReactionComponent::parse(t.get_ref()), t.span(), true))
+                    .collect()
+            }
+            None => axes
+                .iter()
+                .map(|a| {
+                    let c = ReactionComponent { name: format!("F_{name}_{a}"), negated: false };
+                    (c, name_t.span(), false)
+                })
+                .collect(),
+        };
+        let mut ok = true;
+        for (c, span, written) in &items {
+            let n = &c.name;
+            let problem = if !is_identifier(n) {
+                Some((
+                    format!("`{n}` is not a valid reaction name"),
+                    "a reaction is a name (letters, digits and underscores, starting with a letter), optionally with a leading `-` when the force component is minus it".to_string(),
+                ))
+            } else if RESERVED.contains(&n.as_str()) {
+                Some((
+                    format!("reaction `{n}` shadows the function `{n}`"),
+                    format!("rename it; {} are reserved for functions", RESERVED.join(", ")),
+                ))
+            } else if let Some(first) = self.declared.get(n).or_else(|| self.reactions.get(n)) {
+                let (line, col) = line_col(self.src, first.start);
+                let help = format!("`{n}` is first declared at line {line}, column {col}");
+                Some((format!("duplicate name `{n}`"), help))
+            } else {
+                None
+            };
+            if let Some((message, mut help)) = problem {
+                if !written {
+                    help = format!(
+                        "{help}; the default reaction names of {what} are taken: give them with `reactions = [...]`"
+                    );
+                }
+                self.diags.push(Diagnostic::new(message, span.clone()).help(help));
+                ok = false;
+                continue;
+            }
+            self.reactions.insert(n.clone(), span.clone());
+        }
+        ok.then(|| items.into_iter().map(|p| p.0).collect())
+    }
+
+    fn joint(&mut self, j: &Spanned<RawJoint>, bodies: &HashMap<String, Range<usize>>) {
+        let (span, j) = (j.span(), j.get_ref());
+        let kind = match j.kind.get_ref().as_str() {
+            "revolute" => Some(JointKind::Revolute),
+            other => {
+                let help = match nearest(other, JOINT_TYPES) {
+                    Some(n) => {
+                        format!("did you mean `{n}`? joint types are {}", JOINT_TYPES.join(", "))
+                    }
+                    None => format!("joint types are {}", JOINT_TYPES.join(", ")),
+                };
+                self.diags.push(
+                    Diagnostic::new(format!("unknown joint type `{other}`"), j.kind.span())
+                        .help(help),
+                );
+                None
+            }
+        };
+        let name = self.constraint_name(&j.name, "joint");
+        let what = format!("joint `{}`", j.name.get_ref());
+        if j.bodies.is_none() && !self.misspelt_in("bodies", &span) {
+            self.diags.push(
+                Diagnostic::new(format!("{what} has no `bodies`"), span.clone()).help(
+                    "add `bodies = [\"first\", \"second\"]`: the two bodies it joins, or `\"ground\"` and a body for a pivot fixed in the world",
+                ),
+            );
+        }
+        if j.point.is_none() && !self.misspelt_in("point", &span) {
+            self.diags.push(
+                Diagnostic::new(format!("{what} has no `point`"), span.clone())
+                    .help("add `point = [\"x\", \"y\"]`: where the joint is, as expressions of the coordinates"),
+            );
+        }
+        let pair = j.bodies.as_ref().and_then(|b| self.joint_bodies(b, bodies, &what));
+        let point = j.point.as_ref().and_then(|p| self.constraint_point(p, &what));
+        let reactions = self.reaction_list(
+            j.reactions.as_ref(),
+            &j.name,
+            &what,
+            &["x", "y"],
+            "the x and y components of the force the first body exerts on the second, e.g. `[\"F_x\", \"F_y\"]`",
+        );
+        let (Some(kind), Some(name), Some(pair), Some(point), Some(reactions)) =
+            (kind, name, pair, point, reactions)
+        else {
+            return;
+        };
+        // A body whose own table has errors is not in the system: already reported.
+        if pair.iter().flatten().any(|b| self.sys.body(b).is_err()) {
+            return;
+        }
+        let joint = Joint {
+            name,
+            description: text(&j.description),
+            kind,
+            bodies: pair,
+            point,
+            reactions: [reactions[0].clone(), reactions[1].clone()],
+        };
+        match self.sys.add_joint(joint) {
+            Ok(()) => self.joint_points.push(j.point.as_ref().expect("given").span()),
+            Err(e) => self.error(e.to_string(), j.name.span()),
+        }
+    }
+
+    /// The two bodies of a joint; `None` in the pair is the ground.
+    fn joint_bodies(
+        &mut self,
+        b: &Spanned<Vec<Text>>,
+        bodies: &HashMap<String, Range<usize>>,
+        what: &str,
+    ) -> Option<[Option<String>; 2]> {
+        let items = b.get_ref();
+        if items.len() != 2 {
+            self.diags.push(
+                Diagnostic::new(
+                    format!("the bodies of {what} must be 2 names, found {}", items.len()),
+                    b.span(),
+                )
+                .help("a joint joins two bodies, or `\"ground\"` and a body"),
+            );
+            return None;
+        }
+        let mut out: [Option<String>; 2] = [None, None];
+        let mut ok = true;
+        for (slot, t) in out.iter_mut().zip(items) {
+            let name = t.get_ref();
+            if name == "ground" {
+                if bodies.contains_key(name) {
+                    self.diags.push(
+                        Diagnostic::new("`ground` is ambiguous here", t.span())
+                            .help("in a joint `ground` is the fixed world, but the model also has a body named `ground`: rename the body"),
+                    );
+                    ok = false;
+                }
+                continue;
+            }
+            if !bodies.contains_key(name) {
+                let names = bodies.keys().map(String::as_str).chain(["ground"]);
+                let hint = nearest(name, names).map_or_else(
+                    || {
+                        format!(
+                            "bodies are {}, and `ground` is the fixed world",
+                            sorted_names(bodies)
+                        )
+                    },
+                    |n| format!("did you mean `{n}`?"),
+                );
+                self.diags
+                    .push(Diagnostic::new(format!("no body named `{name}`"), t.span()).help(hint));
+                ok = false;
+                continue;
+            }
+            *slot = Some(name.clone());
+        }
+        if ok && items[0].get_ref() == items[1].get_ref() {
+            let name = items[0].get_ref();
+            self.diags.push(
+                Diagnostic::new(format!("{what} joins `{name}` to itself"), items[1].span())
+                    .help("a joint is between two different bodies, or `\"ground\"` and a body"),
+            );
+            ok = false;
+        }
+        ok.then_some(out)
+    }
+
+    fn contact(&mut self, c: &Spanned<RawContact>, bodies: &HashMap<String, Range<usize>>) {
+        let (span, c) = (c.span(), c.get_ref());
+        let kind = match c.kind.get_ref().as_str() {
+            "rolling" => Some(ContactKind::Rolling),
+            "sliding" => Some(ContactKind::Sliding),
+            other => {
+                let help = match nearest(other, CONTACT_TYPES) {
+                    Some(n) => format!(
+                        "did you mean `{n}`? contact types are {}",
+                        CONTACT_TYPES.join(", ")
+                    ),
+                    None => format!("contact types are {}", CONTACT_TYPES.join(", ")),
+                };
+                self.diags.push(
+                    Diagnostic::new(format!("unknown contact type `{other}`"), c.kind.span())
+                        .help(help),
+                );
+                None
+            }
+        };
+        let name = self.constraint_name(&c.name, "contact");
+        let what = format!("contact `{}`", c.name.get_ref());
+        if c.body.is_none() && !self.misspelt_in("body", &span) {
+            self.diags.push(
+                Diagnostic::new(format!("{what} has no `body`"), span.clone())
+                    .help("add `body = \"...\"`: the body that touches the ground"),
+            );
+        }
+        if c.point.is_none() && !self.misspelt_in("point", &span) {
+            self.diags.push(
+                Diagnostic::new(format!("{what} has no `point`"), span.clone())
+                    .help("add `point = [\"x\", \"y\"]`: where the body touches the ground, e.g. `[\"x\", \"-r\"]` under a wheel"),
+            );
+        }
+        let body = c.body.as_ref().and_then(|t| {
+            let name = t.get_ref();
+            if bodies.contains_key(name) {
+                return Some(name.clone());
+            }
+            let hint = nearest(name, bodies.keys().map(String::as_str)).map_or_else(
+                || format!("bodies are {}", sorted_names(bodies)),
+                |n| format!("did you mean `{n}`?"),
+            );
+            self.diags
+                .push(Diagnostic::new(format!("no body named `{name}`"), t.span()).help(hint));
+            None
+        });
+        let point = c.point.as_ref().and_then(|p| self.constraint_point(p, &what));
+        let (axes, meaning): (&[&str], &str) = match kind {
+            Some(ContactKind::Sliding) => {
+                (&["n"], "the normal force of the ground on the body, e.g. `[\"F_N\"]`")
+            }
+            _ => (
+                &["t", "n"],
+                "the tangential (along x) and normal (along y) forces of the ground on the body, e.g. `[\"F_T\", \"F_N\"]`",
+            ),
+        };
+        let reactions = match kind {
+            Some(_) => self.reaction_list(c.reactions.as_ref(), &c.name, &what, axes, meaning),
+            None => None,
+        };
+        let (Some(kind), Some(name), Some(body), Some(point), Some(reactions)) =
+            (kind, name, body, point, reactions)
+        else {
+            return;
+        };
+        if self.sys.body(&body).is_err() {
+            return; // its table has errors, already reported
+        }
+        let contact =
+            Contact { name, description: text(&c.description), kind, body, point, reactions };
+        match self.sys.add_contact(contact) {
+            Ok(()) => self.contact_points.push(c.point.as_ref().expect("given").span()),
+            Err(e) => self.error(e.to_string(), c.name.span()),
+        }
+    }
+
+    /// The kinematic checks of joints, contacts and forces on bodies, as diagnostics at
+    /// their points.
+    fn check_constraints(&mut self) {
+        if self.sys.joints.is_empty() && self.sys.contacts.is_empty() && self.load_points.is_empty()
+        {
+            return;
+        }
+        for (at, e) in eom_mech::check_constraints(&self.sys) {
+            let span = match at {
+                Constraint::Joint(i) => self.joint_points[i].clone(),
+                Constraint::Contact(i) => self.contact_points[i].clone(),
+                Constraint::Load(i) => match self.load_points.iter().find(|p| p.0 == i) {
+                    Some(p) => p.1.clone(),
+                    None => continue,
+                },
+            };
+            let (message, help) = match e {
+                MechError::JointInconsistent { joint, point_velocity, bodies, .. } => {
+                    let names: Vec<&str> = bodies.iter().map(|b| b.0.as_str()).collect();
+                    let speeds: Vec<String> =
+                        bodies.iter().map(|(b, v)| format!("{b}'s material point there with [{v}]")).collect();
+                    (
+                        format!(
+                            "joint `{joint}` contradicts the kinematics: its point does not move with {}",
+                            names.join(" nor with ")
+                        ),
+                        format!(
+                            "the point moves with velocity [{point_velocity}], {}; a joint's point is where both its bodies are, e.g. the rod's pivoted end on the wheel's axle",
+                            speeds.join(", ")
+                        ),
+                    )
+                }
+                MechError::ContactSlips { contact, body, what, velocity } => (
+                    format!("contact `{contact}` contradicts the kinematics: the material point of body `{body}` there moves with velocity [{velocity}]"),
+                    format!(
+                        "{what}; check the point (below a wheel's centre) and the rolling constraint, e.g. a definition `psi = -x/r` as the wheel's angle"
+                    ),
+                ),
+                MechError::ContactLeavesGround { contact, height } => (
+                    format!("contact `{contact}`: the contact point's height `{height}` changes with the motion"),
+                    "the ground is flat: the contact point's y must be constant, e.g. `-r` under a wheel whose centre is at height 0".to_string(),
+                ),
+                MechError::ForceOffBody { load, body, point_velocity, body_velocity } => (
+                    format!("force `{load}` acts on body `{body}` at a point that does not move with it"),
+                    format!(
+                        "the point moves with velocity [{point_velocity}], the body's material point there with [{body_velocity}]; give the point as a point of the body, e.g. its centre of mass"
+                    ),
+                ),
+                other => (other.to_string(), String::new()),
+            };
+            let mut d = Diagnostic::new(message, span);
+            if !help.is_empty() {
+                d = d.help(help);
+            }
+            self.diags.push(d);
+        }
     }
 
     /// A coordinate that no body's position or angle depends on.

@@ -24,6 +24,10 @@ pub(crate) struct RawModel {
     pub bodies: Vec<Spanned<RawBody>>,
     #[serde(default)]
     pub loads: Vec<Spanned<RawLoad>>,
+    #[serde(default)]
+    pub joints: Vec<Spanned<RawJoint>>,
+    #[serde(default)]
+    pub contacts: Vec<Spanned<RawContact>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -83,4 +87,30 @@ pub(crate) struct RawLoad {
     pub rate: Option<Text>,
     pub coordinate: Option<Text>,
     pub value: Option<Text>,
+}
+
+/// A joint between two bodies (or a body and the ground).
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawJoint {
+    #[serde(rename = "type")]
+    pub kind: Text,
+    pub name: Text,
+    pub description: Option<Text>,
+    pub bodies: Option<Spanned<Vec<Text>>>,
+    pub point: Option<Spanned<Vec<Text>>>,
+    pub reactions: Option<Spanned<Vec<Text>>>,
+}
+
+/// A body's contact with the ground.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawContact {
+    #[serde(rename = "type")]
+    pub kind: Text,
+    pub name: Text,
+    pub description: Option<Text>,
+    pub body: Option<Text>,
+    pub point: Option<Spanned<Vec<Text>>>,
+    pub reactions: Option<Spanned<Vec<Text>>>,
 }

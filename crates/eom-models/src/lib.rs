@@ -6,6 +6,10 @@
 #![no_std]
 #![allow(missing_docs)]
 
+// The `Dynamics` impls name std (state names are owned strings).
+#[cfg(feature = "sim")]
+extern crate std;
+
 include!("cart_pole.rs");
 include!("double_pendulum.rs");
 include!("wheel_rod.rs");

@@ -277,6 +277,17 @@ pub mod wheel_rod_friction {
         fn n_inputs(&self) -> usize {
             NU
         }
+        fn state_names(&self) -> ::std::vec::Vec<::std::string::String> {
+            let mut names: ::std::vec::Vec<::std::string::String> = COORDINATES
+                .iter()
+                .map(|c| ::std::string::ToString::to_string(c))
+                .collect();
+            names.extend(COORDINATES.iter().map(|c| ::std::format!("{c}_dot")));
+            names
+        }
+        fn input_names(&self) -> ::std::vec::Vec<::std::string::String> {
+            INPUTS.iter().map(|c| ::std::string::ToString::to_string(c)).collect()
+        }
         fn rhs(&self, _t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
             let mut xs = [0.0; NX];
             xs.copy_from_slice(x);

@@ -1,6 +1,6 @@
 //! The equations as JSON, every expression a string in eom-sym's syntax.
 
-use eom_mech::Equations;
+use eom_mech::{Agreement, Equations};
 use serde_json::{Map, Value, json};
 
 /// The schema is documented in `models/README.md`.
@@ -16,10 +16,10 @@ pub fn json(eq: &Equations) -> Value {
         parameters
             .insert(p.quantity.name.clone(), json!({ "value": p.value, "unit": p.quantity.unit }));
     }
-    json!({
+    let mut out = json!({
         "model": sys.name,
         "title": sys.title,
-        "method": "lagrange",
+        "method": eq.method.name(),
         "coordinates": sys.coordinates.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
         "inputs": sys.inputs.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
         "parameters": parameters,
@@ -30,5 +30,42 @@ pub fn json(eq: &Equations) -> Value {
         "potential_energy": s(eq.potential_energy),
         "dissipation": s(eq.dissipation),
         "generalized_forces": eq.generalized_forces.iter().map(|&q| s(q)).collect::<Vec<_>>(),
-    })
+    });
+    if let Some(nt) = &eq.derivation.newton {
+        let mut reactions = Map::new();
+        for r in &eq.reactions {
+            reactions.insert(r.name.clone(), s(r.value.unwrap_or(r.in_accelerations)));
+        }
+        let mut friction = Map::new();
+        for f in &nt.friction {
+            friction.insert(f.contact.clone(), s(f.ratio));
+        }
+        let vars = if nt.determinant.is_some() { "q, dot(q), u" } else { "q, dot(q), ddot(q), u" };
+        out["reactions"] = Value::Object(reactions);
+        out["reactions_of"] = Value::String(vars.to_string());
+        out["friction"] = Value::Object(friction);
+    }
+    out
+}
+
+/// Both derivations: the Lagrange object with `"method": "both"`, the Newton–Euler
+/// `reactions`, `reactions_of` and `friction`, and the verdict as `agreement`.
+pub fn json_both(l: &Equations, n: &Equations, a: &Agreement) -> Value {
+    let mut out = json(l);
+    let newton = json(n);
+    out["method"] = Value::String("both".to_string());
+    for key in ["reactions", "reactions_of", "friction"] {
+        out[key] = newton[key].clone();
+    }
+    let (method, points) = match a.method {
+        eom_sym::Method::Canonical => ("canonical", Value::Null),
+        eom_sym::Method::Numeric { points } => ("numeric", json!(points)),
+    };
+    out["agreement"] = json!({
+        "equal": a.equal,
+        "method": method,
+        "points": points,
+        "differences": a.differences,
+    });
+    out
 }

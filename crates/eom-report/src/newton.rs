@@ -1,0 +1,490 @@
+//! The derivation by Newton–Euler, step by step in the paper's order (section II.A): the
+//! free bodies and their equations (5), (6), the reactions substituted, the equations left
+//! (7), (8); then `M` and `F`, the reactions, and what rolling needs of friction.
+
+use eom_mech::{Agreement, Axis, Equations, FreeBody, NewtonTerms};
+use eom_sym::{Exprs, Id, Node};
+
+use crate::doc::{Block, Document};
+
+fn tex(ex: &Exprs, id: Id) -> String {
+    ex.to_latex(id)
+}
+
+fn vector(ex: &Exprs, v: &[Id]) -> String {
+    let rows: Vec<String> = v.iter().map(|&e| tex(ex, e)).collect();
+    format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", rows.join(" \\\\ "))
+}
+
+fn matrix(ex: &Exprs, m: &[Vec<Id>]) -> String {
+    let rows: Vec<String> =
+        m.iter().map(|r| r.iter().map(|&e| tex(ex, e)).collect::<Vec<_>>().join(" & ")).collect();
+    format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", rows.join(" \\\\ "))
+}
+
+/// A name as an upright subscript.
+fn sub(name: &str) -> String {
+    format!("_{{\\mathrm{{{}}}}}", name.replace('_', "\\_"))
+}
+
+/// A factor, parenthesized when it is a sum.
+fn factor(ex: &Exprs, id: Id) -> String {
+    match ex.node(id) {
+        Node::Add(_) => format!("\\left({}\\right)", tex(ex, id)),
+        _ => tex(ex, id),
+    }
+}
+
+/// A reaction component as the force it is: `F_{x}` or `-F_{x}`.
+fn signed(name: &str, negated: bool) -> String {
+    let n = eom_sym::name_to_latex(name);
+    if negated { format!("-{n}") } else { n }
+}
+
+fn list(items: &[String]) -> String {
+    match items.len() {
+        0 => String::new(),
+        1 => items[0].clone(),
+        n => format!("{} and {}", items[..n - 1].join(", "), items[n - 1]),
+    }
+}
+
+/// How each body's acceleration components are written in the free-body equations:
+/// `\ddot{x}` for a coordinate, `\ddot{\psi}` for a definition, `0` for none, else
+/// `\ddot{x}_{rod}`; and whether that label needs its own line in the accelerations.
+fn labels(eq: &Equations, fb: &FreeBody, body: usize) -> [(String, bool); 3] {
+    let sys = &eq.system;
+    let ex = &sys.exprs;
+    let b = &sys.bodies[body];
+    let label = |e: Option<Id>, acc: Option<Id>, generic: &str| -> (String, bool) {
+        let (Some(e), Some(acc)) = (e, acc) else { return (String::new(), false) };
+        if ex.is_zero(acc) {
+            return ("0".to_string(), false);
+        }
+        if let Some(s) = ex.as_sym(e)
+            && let Some(i) = sys.coordinates.iter().position(|c| c.symbol == s)
+        {
+            return (ex.symbol_latex(eq.accelerations[i]), false);
+        }
+        if let Some(d) = sys.definitions.iter().find(|d| d.value == e) {
+            return (format!("\\ddot{{{}}}", eom_sym::name_to_latex(&d.name)), true);
+        }
+        (format!("\\ddot{{{generic}}}{}", sub(&fb.body)), true)
+    };
+    [
+        label(Some(b.position[0]), Some(fb.acceleration[0]), "x"),
+        label(Some(b.position[1]), Some(fb.acceleration[1]), "y"),
+        label(b.angle, fb.angular_acceleration, "\\theta"),
+    ]
+}
+
+/// The left-hand side of a free-body equation as the paper writes it: `m_w \ddot{x}`.
+fn lhs_label(ex: &Exprs, fb: &FreeBody, axis: Axis, label: &str) -> String {
+    let coefficient = match axis {
+        Axis::X | Axis::Y => Some(fb.mass),
+        Axis::Rotation => fb.inertia,
+    };
+    match coefficient {
+        _ if label == "0" => "0".to_string(),
+        None => "0".to_string(),
+        Some(c) if ex.as_num(c).is_some_and(|r| r.is_one()) => label.to_string(),
+        Some(c) => format!("{}\\, {label}", factor(ex, c)),
+    }
+}
+
+fn axis_index(axis: Axis) -> usize {
+    match axis {
+        Axis::X => 0,
+        Axis::Y => 1,
+        Axis::Rotation => 2,
+    }
+}
+
+/// `(N3)`: how the free-body equations are referred to.
+fn tag(k: usize) -> String {
+    format!("\\qquad (\\mathrm{{N}}{})", k + 1)
+}
+
+/// The blocks shared with the Lagrange report: parameters, coordinates, definitions, loads.
+fn preamble(eq: &Equations) -> Vec<Block> {
+    let lagrange = crate::steps::lagrange_document(eq);
+    let end = lagrange
+        .blocks
+        .iter()
+        .position(|b| matches!(b, Block::Heading(h) if h == "Positions"))
+        .unwrap_or(lagrange.blocks.len());
+    lagrange.blocks.into_iter().take(end).skip(1).collect()
+}
+
+pub(crate) fn newton_document(eq: &Equations) -> Document {
+    let sys = &eq.system;
+    let ex = &sys.exprs;
+    let mut d = Document { title: format!("{} (`{}`)", sys.title, sys.name), blocks: Vec::new() };
+    let q: Vec<String> =
+        sys.coordinates.iter().map(|c| format!("${}$", ex.symbol_latex(c.symbol))).collect();
+    let unknowns: Vec<String> =
+        eq.reactions.iter().map(|r| format!("${}$", eom_sym::name_to_latex(&r.name))).collect();
+    d.para(format!(
+        "Derivation by Newton–Euler (free bodies): every body is cut free and its joints and contacts are replaced by their reaction forces {}, unknowns of the free-body equations $m\\, \\ddot{{\\boldsymbol{{r}}}} = \\sum \\boldsymbol{{F}}$ and $\\Theta\\, \\ddot\\theta = \\sum M$ about the centre of mass; eliminating the reactions leaves the equations of motion. The generalized coordinates are {}; the state is $[q, \\dot q]$.",
+        list(&unknowns),
+        list(&q)
+    ));
+    d.blocks.extend(preamble(eq));
+    newton_blocks(&mut d, eq);
+    d
+}
+
+/// The Newton–Euler sections proper (after the shared preamble).
+fn newton_blocks(d: &mut Document, eq: &Equations) {
+    let sys = &eq.system;
+    let ex = &sys.exprs;
+    let Some(nt) = eq.derivation.newton.as_ref() else {
+        d.para("(No Newton–Euler derivation recorded.)".to_string());
+        return;
+    };
+
+    d.heading("Joints and contacts");
+    let mut r = 0;
+    for j in &sys.joints {
+        let (a, b) = (&eq.reactions[r], &eq.reactions[r + 1]);
+        r += 2;
+        let name = |s: &Option<String>| s.clone().unwrap_or_else(|| "ground".to_string());
+        let f = format!(
+            "\\begin{{bmatrix}} {} \\\\ {} \\end{{bmatrix}}",
+            signed(&a.name, a.negated),
+            signed(&b.name, b.negated)
+        );
+        let minus = format!(
+            "\\begin{{bmatrix}} {} \\\\ {} \\end{{bmatrix}}",
+            signed(&a.name, !a.negated),
+            signed(&b.name, !b.negated)
+        );
+        let (first, second) = (name(&j.bodies[0]), name(&j.bodies[1]));
+        let on_first = if j.bodies[0].is_some() {
+            format!(" and ${minus}$ to the {first}")
+        } else {
+            " (the ground takes the opposite)".to_string()
+        };
+        let what =
+            if j.description.is_empty() { String::new() } else { format!(" {}.", j.description) };
+        d.para(format!(
+            "`{}`: a revolute joint between the {first} and the {second} at ${}$. It transmits the force ${f}$ to the {second}{on_first}, and no torque.{what}",
+            j.name,
+            vector(ex, &j.point),
+        ));
+    }
+    for c in &sys.contacts {
+        let what =
+            if c.description.is_empty() { String::new() } else { format!(" {}.", c.description) };
+        let line = match c.kind {
+            eom_mech::ContactKind::Rolling => {
+                let (t, n) = (&eq.reactions[r], &eq.reactions[r + 1]);
+                r += 2;
+                format!(
+                    "`{}`: the {} rolls without slip on the flat ground, touching it at ${}$. The ground pushes it with the tangential force ${}$ (static friction, along $x$) and the normal force ${}$ (along $y$).{what}",
+                    c.name,
+                    c.body,
+                    vector(ex, &c.point),
+                    signed(&t.name, t.negated),
+                    signed(&n.name, n.negated)
+                )
+            }
+            eom_mech::ContactKind::Sliding => {
+                let n = &eq.reactions[r];
+                r += 1;
+                format!(
+                    "`{}`: the {} slides without friction on the flat ground at ${}$. The ground pushes it with the normal force ${}$ (along $y$) alone.{what}",
+                    c.name,
+                    c.body,
+                    vector(ex, &c.point),
+                    signed(&n.name, n.negated)
+                )
+            }
+        };
+        d.para(line);
+    }
+
+    d.heading("Kinematic checks");
+    d.para("The joints and contacts agree with the kinematics: the velocity of each point from each body's rigid motion, $\\boldsymbol{v}_b(\\boldsymbol{p}) = \\dot{\\boldsymbol{r}}_b + \\omega_b \\times (\\boldsymbol{p} - \\boldsymbol{r}_b)$, is the velocity of the joint's point (the bodies meet there), zero at a rolling contact, without normal component at a sliding one. So the reactions do no virtual work.".to_string());
+    let mut lines = Vec::new();
+    for c in &nt.checks {
+        let mut parts = Vec::new();
+        if c.kind != "rolling contact" && c.kind != "sliding contact" {
+            parts.push(format!(
+                "\\dot{{\\boldsymbol{{p}}}}{} = {}",
+                sub(&c.of),
+                vector(ex, &c.point_velocity)
+            ));
+        }
+        for (b, v) in &c.body_velocities {
+            parts.push(format!(
+                "\\boldsymbol{{v}}{}(\\boldsymbol{{p}}{}) = {}",
+                sub(b),
+                sub(&c.of),
+                vector(ex, v)
+            ));
+        }
+        lines.push(format!(
+            "&{} \\qquad \\text{{({} {})}}",
+            parts.join(", \\quad "),
+            c.kind,
+            c.of.replace('_', "\\_")
+        ));
+    }
+    d.math(lines);
+
+    d.heading("Accelerations");
+    d.para(
+        "The second time derivatives of the positions and angles (eq. 1), in terms of $\\ddot q$:"
+            .to_string(),
+    );
+    let mut lines = Vec::new();
+    for (i, fb) in nt.free_bodies.iter().enumerate() {
+        let l = labels(eq, fb, i);
+        let values = [Some(fb.acceleration[0]), Some(fb.acceleration[1]), fb.angular_acceleration];
+        for ((label, own), value) in l.iter().zip(values) {
+            if *own && let Some(v) = value {
+                lines.push(format!("{label} &= {}", tex(ex, v)));
+            }
+        }
+    }
+    if lines.is_empty() {
+        d.para("(All are accelerations of the coordinates themselves.)".to_string());
+    }
+    d.math(lines);
+
+    d.heading("Free-body equations");
+    d.para("Per body $m\\, \\ddot{\\boldsymbol{r}} = \\sum \\boldsymbol{F}$ (gravity, the applied loads, the reactions) and $\\Theta\\, \\ddot\\theta = \\sum M$, the moments $(\\boldsymbol{p} - \\boldsymbol{r}) \\times \\boldsymbol{F}$ of the forces about the centre of mass plus the torques (the paper's eq. 5, 6):".to_string());
+    let mut k = 0;
+    for (i, fb) in nt.free_bodies.iter().enumerate() {
+        let mut sources: Vec<String> = Vec::new();
+        for f in &fb.forces {
+            let s = if f.reaction {
+                format!("the reaction of `{}`", f.source)
+            } else if f.source == "gravity" {
+                "gravity".to_string()
+            } else {
+                format!("`{}`", f.source)
+            };
+            if !sources.contains(&s) {
+                sources.push(s);
+            }
+        }
+        sources.extend(fb.torques.iter().map(|t| format!("the torque of `{}`", t.0)));
+        d.para(format!(
+            "Body `{}`: {}.",
+            fb.body,
+            if sources.is_empty() { "no forces".to_string() } else { list(&sources) }
+        ));
+        // The free-body diagram: every force, where it acts, its moment; the torques.
+        let rigid = eq.system.bodies[i].angle.is_some();
+        let mut lines = Vec::new();
+        for (n, f) in fb.forces.iter().enumerate() {
+            let twins = fb.forces.iter().filter(|g| g.source == f.source).count();
+            let label = if twins > 1 {
+                let k = fb.forces[..n].iter().filter(|g| g.source == f.source).count() + 1;
+                format!("{},{k}", f.source)
+            } else {
+                f.source.clone()
+            };
+            let mut line = format!("\\boldsymbol{{F}}{} &= {}", sub(&label), vector(ex, &f.force));
+            if let Some(p) = f.point {
+                line.push_str(&format!(" \\text{{ at }} {}", vector(ex, &p)));
+            }
+            if rigid && f.point.is_some() {
+                line.push_str(&format!(
+                    ", \\quad (\\boldsymbol{{p}} - \\boldsymbol{{r}}) \\times \\boldsymbol{{F}} = {}",
+                    tex(ex, f.moment)
+                ));
+            }
+            lines.push(line);
+        }
+        for (source, t) in &fb.torques {
+            lines.push(format!("\\tau{} &= {}", sub(source), tex(ex, *t)));
+        }
+        d.math(lines);
+        let l = labels(eq, fb, i);
+        let mut lines = Vec::new();
+        while k < nt.equations.len() && nt.equations[k].body == i {
+            let e = &nt.equations[k];
+            let label = &l[axis_index(e.axis)].0;
+            lines.push(format!(
+                "{} &= {}{}",
+                lhs_label(ex, fb, e.axis, label),
+                tex(ex, e.rhs),
+                tag(k)
+            ));
+            k += 1;
+        }
+        d.math(lines);
+    }
+
+    d.heading("Eliminating the reactions");
+    d.para("Each reaction is solved from a free-body equation in which its coefficient is a number (where there is one) and substituted into the others, in $\\ddot q$ with eq. (1) differentiated twice:".to_string());
+    let mut lines = Vec::new();
+    for s in &nt.substitutions {
+        let r = &eq.reactions[s.reaction];
+        let name = eom_sym::name_to_latex(&r.name);
+        let pivot = if ex.as_num(s.pivot).is_some() {
+            "}".to_string()
+        } else {
+            format!(", dividing by }} {} \\text{{, which must not vanish}}", tex(ex, s.pivot))
+        };
+        let mut line = format!("{name} &= {}", tex(ex, s.as_written));
+        if s.as_written != r.in_accelerations {
+            line.push_str(&format!(" \\\\ &= {}", tex(ex, r.in_accelerations)));
+        }
+        line.push_str(&format!(" \\qquad \\text{{from (N{}){pivot}", s.equation + 1));
+        lines.push(line);
+    }
+    d.math(lines);
+
+    d.heading("The equations left");
+    d.para("The free-body equations not used for a reaction, every reaction substituted (the paper's eq. 7, 8), simplest first:".to_string());
+    let mut lines = Vec::new();
+    for r in &nt.reduced {
+        let e = &nt.equations[r.equation];
+        let fb = &nt.free_bodies[e.body];
+        let label = labels(eq, fb, e.body)[axis_index(e.axis)].0.clone();
+        let shown = lhs_label(ex, fb, e.axis, &label);
+        let lhs = if labels(eq, fb, e.body)[axis_index(e.axis)].1 {
+            format!("{shown} = {}", tex(ex, e.lhs))
+        } else {
+            shown
+        };
+        lines.push(format!("{lhs} &= {}{}", tex(ex, r.rhs), tag(r.equation)));
+    }
+    d.math(lines);
+
+    d.heading("Equations of motion");
+    let qdd: Vec<String> = eq.accelerations.iter().map(|&s| ex.symbol_latex(s)).collect();
+    d.para(format!(
+        "The free-body equations projected on each coordinate, $\\sum_b (m_b \\ddot{{\\boldsymbol{{r}}}}_b - \\sum \\boldsymbol{{F}}) \\cdot \\frac{{\\partial \\boldsymbol{{r}}_b}}{{\\partial q_i}} + (\\Theta_b \\ddot\\theta_b - \\sum M) \\frac{{\\partial \\theta_b}}{{\\partial q_i}} = 0$: the reactions drop out (they do no virtual work), and row $i$ is Lagrange's equation (9) for $q_i$. $M(q)\\, \\ddot q = F(q, \\dot q, u)$ with $\\ddot q = [{}]$:",
+        qdd.join(", ")
+    ));
+    let mut lines = vec![
+        format!("M &= {}", matrix(ex, &eq.mass_matrix)),
+        format!("F &= {}", vector(ex, &eq.forcing)),
+    ];
+    if let Some(b) = &eq.input_matrix
+        && !sys.inputs.is_empty()
+    {
+        lines.push(format!("B = \\frac{{\\partial F}}{{\\partial u}} &= {}", matrix(ex, b)));
+    }
+    d.math(lines);
+
+    reactions_section(d, eq, nt);
+}
+
+fn reactions_section(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
+    let ex = &eq.system.exprs;
+    d.heading("Reactions");
+    let mut lines = Vec::new();
+    match nt.determinant {
+        Some(det) => {
+            d.para("With $\\ddot q = M^{-1} F$ by Cramer's rule, each reaction as a function of $q$, $\\dot q$ and $u$, over the determinant $D = \\det M > 0$:".to_string());
+            lines.push(format!("D &= {}", tex(ex, det)));
+            for r in &eq.reactions {
+                if let Some(v) = r.numerator {
+                    lines.push(format!(
+                        "D\\, {} &= {}",
+                        eom_sym::name_to_latex(&r.name),
+                        tex(ex, v)
+                    ));
+                }
+            }
+        }
+        None => {
+            d.para(format!(
+                "With more than {} coordinates $M$ is not inverted symbolically: each reaction in terms of $\\ddot q$, to be evaluated with the $\\ddot q$ of a simulation:",
+                eom_mech::CRAMER_MAX
+            ));
+            for r in &eq.reactions {
+                lines.push(format!(
+                    "{} &= {}",
+                    eom_sym::name_to_latex(&r.name),
+                    tex(ex, r.in_accelerations)
+                ));
+            }
+        }
+    }
+    d.math(lines);
+    if nt.friction.is_empty() {
+        return;
+    }
+    d.heading("Rolling check");
+    for f in &nt.friction {
+        let contact = eq.system.contacts.iter().find(|c| c.name == f.contact);
+        let body = contact.map_or("body", |c| c.body.as_str());
+        let (t, n) = match eq.reactions.iter().position(|r| r.of == f.contact) {
+            Some(i) => (
+                signed(&eq.reactions[i].name, eq.reactions[i].negated),
+                signed(&eq.reactions[i + 1].name, eq.reactions[i + 1].negated),
+            ),
+            None => ("F_T".to_string(), "F_N".to_string()),
+        };
+        let vars = if f.in_accelerations {
+            "$q$, $\\dot q$, $\\ddot q$ and $u$"
+        } else {
+            "$q$, $\\dot q$ and $u$"
+        };
+        d.para(format!(
+            "`{}`: the {body} rolls without slip as long as the ground pushes it, ${n} > 0$, and static friction suffices, $\\mu \\ge |{t}| / {n}$: the friction coefficient rolling needs, a function of {vars} (with $\\det M > 0$ cancelled):",
+            f.contact
+        ));
+        d.math(vec![format!("\\frac{{|{t}|}}{{{n}}} &= {}", tex(ex, f.ratio))]);
+    }
+}
+
+/// The verdict of comparing Lagrange and Newton–Euler, in words.
+pub(crate) fn verdict(a: &Agreement) -> String {
+    let how = match a.method {
+        eom_sym::Method::Canonical => "by canonical form, entry by entry (a proof)".to_string(),
+        eom_sym::Method::Numeric { points } => format!(
+            "numerically, at {points} random points for the entries whose canonical forms differ (evidence, not a proof)"
+        ),
+    };
+    if a.equal {
+        format!("Lagrange and Newton–Euler agree: M and F are equal, {how}.")
+    } else {
+        format!("Lagrange and Newton–Euler differ in {}, decided {how}.", a.differences.join(", "))
+    }
+}
+
+/// Both derivations in one document, and the verdict.
+pub(crate) fn both_document(l: &Equations, n: &Equations, a: &Agreement) -> Document {
+    let mut d = crate::steps::lagrange_document(l);
+    d.heading("Newton–Euler");
+    d.para("The same system by Newton–Euler: the free bodies, the reactions of the joints and contacts, their elimination.".to_string());
+    newton_blocks(&mut d, n);
+    d.heading("Comparison");
+    d.para(verdict(a));
+    d
+}
+
+/// The reactions and the rolling check as text lines, for [`crate::text`].
+pub(crate) fn text_extra(eq: &Equations) -> String {
+    let ex = &eq.system.exprs;
+    let mut out = String::new();
+    let Some(nt) = eq.derivation.newton.as_ref() else { return out };
+    if nt.determinant.is_some() {
+        out.push_str("# reactions, in terms of q, dot(q), u\n");
+    } else {
+        out.push_str(&format!(
+            "# reactions, in terms of ddot(q) (more than {} coordinates)\n",
+            eom_mech::CRAMER_MAX
+        ));
+    }
+    for r in &eq.reactions {
+        out.push_str(&format!(
+            "{} = {}\n",
+            r.name,
+            ex.to_text(r.value.unwrap_or(r.in_accelerations))
+        ));
+    }
+    for f in &nt.friction {
+        out.push_str(&format!("# rolling needs mu >= |F_T|/F_N at contact {}\n", f.contact));
+        out.push_str(&format!("mu[{}] = {}\n", f.contact, ex.to_text(f.ratio)));
+    }
+    out
+}
