@@ -46,7 +46,7 @@ pub fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Derive the equations of motion of a model file (Lagrange's equations).
+    /// Derive the equations of motion of a model file (Lagrange, Newton–Euler, or both).
     Derive(derive::DeriveArgs),
     /// Generate the Rust dynamics module of a model file.
     Codegen(codegen::CodegenArgs),

@@ -156,3 +156,21 @@ fn derive_and_codegen_write_files_atomically() {
     assert!(leftovers.is_empty());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn derive_both_methods_agree_and_say_how() {
+    let o = eom(&["derive", "models/wheel_rod.toml", "--method", "both"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("agree"), "{text}");
+    assert!(text.contains("canonical"), "{text}");
+    let o = eom(&["derive", "models/wheel_rod.toml", "--method", "newton", "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(
+        v["reactions"].as_object().is_some_and(|r| r.contains_key("F_N") && r.contains_key("F_T")),
+        "{v}"
+    );
+    let o = eom(&["derive", "models/wheel_rod.toml", "--method", "hamilton"]);
+    assert_eq!(o.status.code(), Some(2));
+}
