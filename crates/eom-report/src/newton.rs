@@ -6,26 +6,7 @@ use eom_mech::{Agreement, Axis, Equations, FreeBody, NewtonTerms};
 use eom_sym::{Exprs, Id, Node};
 
 use crate::doc::{Block, Document};
-
-fn tex(ex: &Exprs, id: Id) -> String {
-    ex.to_latex(id)
-}
-
-fn vector(ex: &Exprs, v: &[Id]) -> String {
-    let rows: Vec<String> = v.iter().map(|&e| tex(ex, e)).collect();
-    format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", rows.join(" \\\\ "))
-}
-
-fn matrix(ex: &Exprs, m: &[Vec<Id>]) -> String {
-    let rows: Vec<String> =
-        m.iter().map(|r| r.iter().map(|&e| tex(ex, e)).collect::<Vec<_>>().join(" & ")).collect();
-    format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", rows.join(" \\\\ "))
-}
-
-/// A name as an upright subscript.
-fn sub(name: &str) -> String {
-    format!("_{{\\mathrm{{{}}}}}", name.replace('_', "\\_"))
-}
+use crate::steps::{matrix, sub, tex, vector};
 
 /// A factor, parenthesized when it is a sum.
 fn factor(ex: &Exprs, id: Id) -> String {

@@ -6,25 +6,25 @@ use eom_sym::{Exprs, Id};
 use crate::doc::Document;
 
 /// LaTeX of an expression.
-fn tex(ex: &Exprs, id: Id) -> String {
+pub(crate) fn tex(ex: &Exprs, id: Id) -> String {
     ex.to_latex(id)
 }
 
 /// A column vector.
-fn vector(ex: &Exprs, v: &[Id]) -> String {
+pub(crate) fn vector(ex: &Exprs, v: &[Id]) -> String {
     let rows: Vec<String> = v.iter().map(|&e| tex(ex, e)).collect();
     format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", rows.join(" \\\\ "))
 }
 
 /// A matrix.
-fn matrix(ex: &Exprs, m: &[Vec<Id>]) -> String {
+pub(crate) fn matrix(ex: &Exprs, m: &[Vec<Id>]) -> String {
     let rows: Vec<String> =
         m.iter().map(|r| r.iter().map(|&e| tex(ex, e)).collect::<Vec<_>>().join(" & ")).collect();
     format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", rows.join(" \\\\ "))
 }
 
 /// A body's name as a subscript.
-fn sub(name: &str) -> String {
+pub(crate) fn sub(name: &str) -> String {
     format!("_{{\\mathrm{{{}}}}}", name.replace('_', "\\_"))
 }
 
