@@ -7,7 +7,10 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod codegen;
+mod control_study;
 mod derive;
+mod linearize;
+mod lqr;
 mod paper;
 mod plot;
 mod simulate;
@@ -52,6 +55,12 @@ enum Command {
     Codegen(codegen::CodegenArgs),
     /// Simulate a model file (through the compiled tape: no Rust build needed).
     Simulate(simulate::SimulateArgs),
+    /// Linearize a model at an equilibrium: A and B, numeric or symbolic, controllability.
+    Linearize(linearize::LinearizeArgs),
+    /// Design an LQR u = −K x on a model's linearization: K, closed-loop poles, residual.
+    Lqr(lqr::LqrArgs),
+    /// LQR designed on each wheel–rod model, applied to each plant: what the wrong model costs.
+    ControlStudy(control_study::ControlStudyArgs),
     /// Reproduce the paper: derive both torque models, simulate Fig. 4 and 5, compare.
     Paper(paper::PaperArgs),
     /// The symbolic calculator: differentiate, simplify, print expressions.
@@ -118,6 +127,9 @@ fn main() -> ExitCode {
         Command::Codegen(args) => codegen::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Paper(args) => paper::run(args),
+        Command::Linearize(args) => linearize::run(args),
+        Command::Lqr(args) => lqr::run(args),
+        Command::ControlStudy(args) => control_study::run(args),
         Command::Sym(cmd) => sym::run(cmd).map_err(Failure::Other),
     };
     match result {

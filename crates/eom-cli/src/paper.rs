@@ -107,6 +107,10 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
          Written to {}: fig4/fig5 as .svg, .png and .csv, and both derivations as .md and .tex.",
         args.out_dir.display()
     );
+    // The paper's next step: how the correction affects control (eom control-study).
+    let control =
+        crate::control_study::Config::new(&args.models_dir, &args.out_dir.join("control"));
+    let _ = writeln!(report, "\n{}", crate::control_study::study(&control)?);
     print!("{report}");
     crate::write_output(Some(&args.out_dir.join("summary.txt")), &report)
 }

@@ -13,7 +13,7 @@ use crate::simulate::Run;
 /// render on machines without fonts.
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The font is bundled and known to be valid.

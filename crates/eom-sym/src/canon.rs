@@ -13,6 +13,9 @@ use crate::{Exprs, Func, Id, Node};
 /// Integer powers of sums up to this are multiplied out; larger ones stay factored.
 const MAX_EXPAND_POWER: i64 = 64;
 
+/// Multiple angles `sin(k x)` are expanded up to this `k`; larger ones stay atoms.
+const MAX_MULTIPLE: i64 = 32;
+
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum Mode {
     /// Distribute products over sums only.
@@ -118,17 +121,52 @@ impl Exprs {
     fn expand_product(&mut self, a: Id, b: Id, mode: Mode) -> Id {
         let (ta, tb) = (self.terms(a), self.terms(b));
         if ta.len() == 1 && tb.len() == 1 {
-            let m = self.mul2(a, b);
-            return self.reduce(m, mode);
+            return self.monomial_product(a, b, mode);
         }
         let mut out = Vec::with_capacity(ta.len() * tb.len());
         for &x in &ta {
             for &y in &tb {
-                let m = self.mul2(x, y);
-                out.push(self.reduce(m, mode));
+                out.push(self.monomial_product(x, y, mode));
             }
         }
         self.add(&out)
+    }
+
+    /// `x * y` for two terms already in form. Powers of a common base that meet can leave a
+    /// sum as a factor (`q·√s · √s = q·s`) or an integer power of one
+    /// (`s^(3/2) · s^(3/2) = s³`); those are multiplied out too, so the result is a sum of
+    /// monomials again. (The new sum is nested inside the old terms, so this terminates.)
+    fn monomial_product(&mut self, x: Id, y: Id, mode: Mode) -> Id {
+        let m = self.mul2(x, y);
+        let factors: Vec<Id> = match self.node(m) {
+            Node::Mul(fs) => fs.to_vec(),
+            Node::Pow(..) => vec![m],
+            _ => return self.reduce(m, mode),
+        };
+        if !factors.iter().any(|&f| self.is_expandable_sum(f)) {
+            return self.reduce(m, mode);
+        }
+        let mut acc = self.one();
+        for f in factors {
+            let f = if self.is_expandable_sum(f) { self.canon_rec(f, mode) } else { f };
+            acc = self.expand_product(acc, f, mode);
+        }
+        acc
+    }
+
+    /// Whether a factor is a sum, or a power of one that [`Exprs::expand`] multiplies out.
+    fn is_expandable_sum(&self, f: Id) -> bool {
+        match *self.node(f) {
+            Node::Add(_) => true,
+            Node::Pow(b, k) => {
+                matches!(self.node(b), Node::Add(_))
+                    && self
+                        .as_num(k)
+                        .and_then(|k| k.to_i64())
+                        .is_some_and(|k| (2..=MAX_EXPAND_POWER).contains(&k))
+            }
+            _ => false,
+        }
     }
 
     /// Rewrites `sin(a)^k`, `k ≥ 2`, inside a monomial as `sin(a)^(k mod 2) (1 − cos²a)^(k/2)`.
@@ -191,13 +229,27 @@ impl Exprs {
         if let Some(&r) = self.canon_cache.trig.get(&(f, a)) {
             return r;
         }
+        if self.is_negative_form(a) {
+            // Parity first, so that `sin(-3*x)` (a term split off an angle sum) is expanded
+            // like `sin(3*x)`: sin(−a) = −sin a, cos(−a) = cos a.
+            let na = self.neg(a);
+            let r = self.expand_trig(f, na);
+            let r = if f == Func::Sin { self.neg(r) } else { r };
+            self.canon_cache.trig.insert((f, a), r);
+            return r;
+        }
+        // Only angles are expanded: sums and multiples of symbols (what mechanics has). An
+        // argument that itself holds a function, as in sin(sin(8q)), stays an atom; expanding
+        // it would grow exponentially.
+        let angle = !self.reachable(&[a]).iter().any(|&id| matches!(self.node(id), Node::Call(..)));
         let split = match self.node(a).clone() {
+            _ if !angle => None,
             Node::Add(ts) => {
                 let rest = self.add(&ts[1..]);
                 Some((ts[0], rest))
             }
             Node::Mul(fs) => match self.as_num(fs[0]).and_then(|c| c.to_i64()) {
-                Some(c) if c >= 2 => {
+                Some(c) if (2..=MAX_MULTIPLE).contains(&c) => {
                     // sin(c·x) = sin(x + (c−1)·x), where x is the rest of the product.
                     let (x, _) = self.split_coefficient(a);
                     let c1 = self.int(c - 1);

@@ -172,3 +172,17 @@ fn huge_exponents_stay_symbolic() {
     assert!(ex.as_num(big).is_none());
     assert_eq!(ex.to_text(big), "3^1099511627776");
 }
+
+#[test]
+fn trig_of_trig_stays_an_atom() {
+    // Expanding sin(sin(8q)) as an angle sum would take gigabytes; it is left as it is.
+    let mut ex = Exprs::new();
+    ex.coordinate("q");
+    for text in ["sin(sin(8*q))", "tan(sin(8*q^3)/2)", "cos(2*sin(q) + 3*cos(q))", "sin(1000*q)"] {
+        let e = ex.parse(text).unwrap();
+        let c = ex.canonical(e);
+        assert!(ex.dag_size(&[c]) < 200, "{text}: {}", ex.dag_size(&[c]));
+        let again = ex.canonical(c);
+        assert_eq!(again, c, "{text}: canonical is idempotent");
+    }
+}

@@ -3,6 +3,7 @@
 mod canon;
 mod diff;
 mod paper;
+mod props;
 
 use eom_sym::{Exprs, Id};
 
