@@ -13,6 +13,7 @@ mod linearize;
 mod lqr;
 mod paper;
 mod plot;
+mod reactions;
 mod simulate;
 mod sym;
 

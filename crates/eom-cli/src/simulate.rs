@@ -27,6 +27,10 @@ pub struct SimulateArgs {
     /// Simulate these models too, with the same settings, and overlay them in the plot.
     #[arg(long, value_name = "MODEL")]
     pub compare: Vec<PathBuf>,
+    /// Add the joint and contact reactions (Newton–Euler) and the friction ratio
+    /// `mu_<contact> = |F_T|/F_N` that rolling needs, as columns.
+    #[arg(long)]
+    pub reactions: bool,
 }
 
 /// How to simulate: inputs, parameters, initial state, integrator.
@@ -90,6 +94,10 @@ pub struct Run {
     pub inputs: Vec<(String, f64)>,
     /// The trajectory.
     pub solution: Solution,
+    /// The model it was computed with.
+    pub model: TapeModel,
+    /// Extra columns (name, value per sample), e.g. reactions.
+    pub extra: Vec<(String, Vec<f64>)>,
 }
 
 /// Splits `NAME=VALUE`; a malformed one is a usage error.
@@ -193,6 +201,8 @@ pub fn simulate_model(path: &Path, s: &Settings) -> Result<Run, Failure> {
         parameters,
         inputs,
         solution,
+        model,
+        extra: Vec::new(),
     })
 }
 
@@ -200,14 +210,14 @@ pub fn simulate_model(path: &Path, s: &Settings) -> Result<Run, Failure> {
 pub fn csv(run: &Run) -> String {
     let sol = &run.solution;
     let mut out = String::from("t");
-    for n in sol.state_names() {
+    for n in sol.state_names().iter().chain(run.extra.iter().map(|c| &c.0)) {
         out.push(',');
         out.push_str(n);
     }
     out.push('\n');
     for (k, &t) in sol.times().iter().enumerate() {
         out.push_str(&format!("{t}"));
-        for v in sol.state(k) {
+        for v in sol.state(k).iter().chain(run.extra.iter().map(|c| &c.1[k])) {
             out.push_str(&format!(",{v}"));
         }
         out.push('\n');
@@ -231,11 +241,17 @@ pub fn json(run: &Run, s: &Settings) -> serde_json::Value {
     });
     let mut columns = vec!["t".to_string()];
     columns.extend(sol.state_names().iter().cloned());
+    columns.extend(run.extra.iter().map(|c| c.0.clone()));
     let data: Vec<Vec<f64>> = sol
         .times()
         .iter()
         .enumerate()
-        .map(|(k, &t)| std::iter::once(t).chain(sol.state(k).iter().copied()).collect())
+        .map(|(k, &t)| {
+            std::iter::once(t)
+                .chain(sol.state(k).iter().copied())
+                .chain(run.extra.iter().map(|c| c.1[k]))
+                .collect()
+        })
         .collect();
     let params: serde_json::Map<String, serde_json::Value> =
         run.parameters.iter().map(|(n, v)| (n.clone(), json!(v))).collect();
@@ -256,7 +272,12 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
         crate::plot::check_extension(p)?;
     }
     let bar = crate::progress(1 + args.compare.len() as u64, "simulating");
-    let main = simulate_model(&args.model, &args.settings)?;
+    let mut main = simulate_model(&args.model, &args.settings)?;
+    if args.reactions {
+        let reactions = crate::reactions::Reactions::new(&args.model, &main.parameters)?;
+        let u: Vec<f64> = main.inputs.iter().map(|p| p.1).collect();
+        main.extra = reactions.columns(&main.solution, &main.model, &u);
+    }
     bar.inc(1);
     let mut others = Vec::new();
     for m in &args.compare {

@@ -174,3 +174,26 @@ fn derive_both_methods_agree_and_say_how() {
     let o = eom(&["derive", "models/wheel_rod.toml", "--method", "hamilton"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn reactions_along_a_trajectory_show_the_friction_rolling_needs() {
+    let o = eom(&[
+        "simulate",
+        "models/wheel_rod.toml",
+        "--input",
+        "T=1",
+        "--t-end",
+        "0.2",
+        "--samples",
+        "3",
+        "--reactions",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,x,phi,x_dot,phi_dot,F_x,F_y,F_T,F_N,mu_ground"));
+    let first: Vec<f64> = lines.next().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    // At rest the ground carries both bodies: F_N = (m_w + m_r) g.
+    assert!((first[8] - 7.0 * 9.81).abs() < 1e-9, "{first:?}");
+    assert!((first[9] - first[7].abs() / first[8]).abs() < 1e-12);
+}
