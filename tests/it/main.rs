@@ -1,6 +1,7 @@
 //! End-to-end tests: model files → equations → reports.
 
 mod generated;
+mod hardening;
 mod malformed;
 mod models;
 mod newton;

@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use crate::{Exprs, Func, Id, Node};
 
 /// Integer powers of sums up to this are multiplied out; larger ones stay factored.
-const MAX_EXPAND_POWER: i64 = 64;
+const MAX_EXPAND_POWER: i64 = 16;
 
 /// Multiple angles `sin(k x)` are expanded up to this `k`; larger ones stay atoms.
 const MAX_MULTIPLE: i64 = 32;
@@ -190,7 +190,9 @@ impl Exprs {
                     match *self.node(f) {
                         Node::Pow(s, k) => {
                             match (self.node(s), self.as_num(k).and_then(|k| k.to_i64())) {
-                                (Node::Call(Func::Sin, a), Some(k)) if k >= 2 => {
+                                (Node::Call(Func::Sin, a), Some(k))
+                                    if (2..=MAX_EXPAND_POWER).contains(&k) =>
+                                {
                                     let a = *a;
                                     if k % 2 == 1 {
                                         keep.push(s);

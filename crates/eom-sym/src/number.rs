@@ -51,7 +51,9 @@ impl Rational {
         let digits = format!("{int_part}{frac_part}");
         let numer: BigInt = digits.parse().ok()?;
         let scale = exponent.checked_sub(frac_part.len() as i64)?;
-        if scale.unsigned_abs() > 4000 {
+        // Beyond f64's range a literal could not be evaluated anyway; the bound also keeps
+        // exact products of literals small.
+        if scale.unsigned_abs() > 400 {
             return None;
         }
         let ten = BigInt::from(10);
@@ -116,7 +118,10 @@ impl Rational {
             return (n > 0).then(Rational::zero);
         }
         let bits = self.0.numer().bits().max(self.0.denom().bits());
-        if bits > 1 && bits.saturating_mul(n.unsigned_abs()) > MAX_FOLD_BITS {
+        // A reciprocal is no larger than the number itself: always folded, so that no
+        // `(p/q)^(-1)` is left for the printer to write as a division by `p/q`.
+        if n.unsigned_abs() > 1 && bits > 1 && bits.saturating_mul(n.unsigned_abs()) > MAX_FOLD_BITS
+        {
             return None;
         }
         let e = usize::try_from(n.unsigned_abs()).ok()?;

@@ -1,0 +1,415 @@
+//! Hardening: pathological expressions and models, numerical faults and determinism.
+//! Every input here gives a result or an error value: no panic, no stack overflow, no
+//! unbounded time or memory. Inputs the fuzzers (`fuzz/`) found are at the end.
+
+use std::time::{Duration, Instant};
+
+use eom_sym::{Exprs, Id, Node, SymError};
+
+/// A store with a coordinate `x`, a parameter `m` and an input `u`.
+fn store() -> Exprs {
+    let mut ex = Exprs::new();
+    ex.coordinate("x");
+    ex.parameter("m");
+    ex.input("u");
+    ex
+}
+
+/// `open` `n` times, `x`, `close` `n` times.
+fn nest(open: &str, close: &str, n: usize) -> String {
+    format!("{}x{}", open.repeat(n), close.repeat(n))
+}
+
+fn too_deep(r: Result<Id, SymError>, what: &str) {
+    match r {
+        Err(SymError::Parse { message, .. }) => assert!(
+            message.starts_with("expression nested too deeply"),
+            "{what}: unexpected message {message}"
+        ),
+        other => panic!("{what}: expected a nesting error, got {other:?}"),
+    }
+}
+
+/// Runs `f` and fails if it took longer than `limit` (debug build, a loaded machine).
+fn bounded<T>(what: &str, limit: Duration, f: impl FnOnce() -> T) -> T {
+    let start = Instant::now();
+    let r = f();
+    let took = start.elapsed();
+    assert!(took < limit, "{what} took {took:?}");
+    r
+}
+
+#[test]
+fn ten_thousand_levels_of_nesting_are_an_error_not_a_stack_overflow() {
+    const N: usize = 10_000;
+    let mut ex = store();
+    for (what, text) in [
+        ("parentheses", nest("(", ")", N)),
+        ("sin chain", nest("sin(", ")", N)),
+        ("dot chain", nest("dot(", ")", N)),
+        ("minus and parentheses", nest("-(", ")", N)),
+        ("exponent chain", "x^".repeat(N) + "x"),
+        ("signed exponent chain", "x^-".repeat(N) + "x"),
+        ("unclosed", "(".repeat(N)),
+    ] {
+        too_deep(ex.parse(&text), what);
+        too_deep(ex.parse_declaring(&text), what);
+    }
+    // Signs are a loop, not nesting: 10 000 of them are fine.
+    let x = ex.parse("x").unwrap();
+    assert_eq!(ex.parse(&("-".repeat(N) + "x")), Ok(x));
+    let minus_x = ex.parse("-x").unwrap();
+    assert_eq!(ex.parse(&("-".repeat(N + 1) + "x")), Ok(minus_x));
+    assert_eq!(ex.parse(&("+-".repeat(N) + "x")), Ok(x));
+    // Long flat chains are loops too.
+    let sum = ex.parse(&vec!["x"; N].join(" + ")).unwrap();
+    assert_eq!(ex.to_text(sum), "10000*x");
+    let product = ex.parse(&vec!["x"; N].join("*")).unwrap();
+    assert_eq!(ex.to_text(product), "x^10000");
+    let quotient = ex.parse(&vec!["x"; N].join("/")).unwrap();
+    assert_eq!(ex.to_text(quotient), "1/x^9998");
+}
+
+#[test]
+fn nesting_up_to_the_limit_goes_through_every_pass() {
+    let mut ex = store();
+    let x = ex.parse("x").unwrap();
+    let xs = ex.lookup("x").unwrap();
+    for text in [nest("(", ")", 250), nest("sin(", ")", 250), nest("-(", ")", 250)] {
+        let e = ex.parse(&text).unwrap();
+        let printed = ex.to_text(e);
+        assert_eq!(ex.parse(&printed), Ok(e));
+        let _ = ex.to_latex(e);
+        let _ = ex.canonical(e);
+        let d = ex.diff(e, xs);
+        let _ = ex.canonical(d);
+        let _ = ex.dt(e);
+        assert!(ex.eval(e, &|_| Some(0.5)).unwrap().is_finite());
+    }
+    assert_eq!(ex.parse(&nest("(", ")", 250)), Ok(x));
+}
+
+#[test]
+fn nesting_in_a_model_is_a_diagnostic() {
+    let deep = nest("(", ")", 10_000);
+    let source = format!(
+        "name = \"deep\"\n[[parameters]]\nname = \"m\"\nvalue = 1.0\n\
+         [[coordinates]]\nname = \"x\"\n[[bodies]]\nname = \"b\"\nmass = \"m\"\n\
+         position = [\"{deep}\", \"0\"]\n"
+    );
+    let err = eom_model::load_str(&source, "deep.toml").unwrap_err();
+    assert!(err.to_string().contains("nested too deeply"), "{err}");
+}
+
+#[test]
+fn deeply_nested_toml_is_an_error_not_a_stack_overflow() {
+    const N: usize = 10_000;
+    for (what, text) in [
+        ("arrays", format!("name = {}\"x\"{}", "[".repeat(N), "]".repeat(N))),
+        ("inline tables", format!("name = {}1{}", "{a = ".repeat(N), "}".repeat(N))),
+        ("unclosed arrays", format!("name = {}", "[".repeat(N))),
+        ("dotted key", format!("{} = 1", vec!["a"; N].join("."))),
+    ] {
+        let r = bounded(what, Duration::from_secs(10), || eom_model::load_str(&text, "deep.toml"));
+        let err = r.err().unwrap_or_else(|| panic!("{what}: loaded"));
+        let _ = err.to_string();
+    }
+}
+
+#[test]
+fn huge_exponents_are_bounded() {
+    let mut ex = store();
+    let limit = Duration::from_secs(10);
+    for text in [
+        "x^99999999999",
+        "2^100000",
+        "2^-100000",
+        "(2^100000)^100000",
+        "x^99999999999*x^99999999999",
+        "(x + 1)^100000",
+        "(x + m)^99999999999",
+        "10^4096",
+        "0^99999999999",
+        "1^99999999999",
+        "(-1)^99999999999",
+    ] {
+        let e = bounded(text, limit, || ex.parse(text).unwrap());
+        bounded(text, limit, || {
+            let c = ex.canonical(e);
+            let _ = ex.to_text(c);
+            let _ = ex.to_latex(c);
+            let xs = ex.lookup("x").unwrap();
+            let d = ex.diff(e, xs);
+            let _ = ex.canonical(d);
+            let _ = ex.eval(c, &|_| Some(1.5));
+        });
+        let shown = ex.to_text(e);
+        assert!(shown.len() < 100, "{text} printed as {} bytes", shown.len());
+    }
+    // A power of a sum up to the expansion limit (16) is multiplied out, beyond it kept.
+    let e = ex.parse("(x + 1)^16").unwrap();
+    let c = bounded("(x + 1)^16", limit, || ex.canonical(e));
+    assert!(matches!(ex.node(c), Node::Add(ts) if ts.len() == 17), "{}", ex.to_text(c));
+    let e = ex.parse("(x + 1)^17").unwrap();
+    assert_eq!(ex.canonical(e), e);
+}
+
+#[test]
+fn huge_exponent_values_print_exactly() {
+    let mut ex = store();
+    for (text, printed) in [
+        ("x^99999999999", "x^99999999999"),
+        ("2^100000", "2^100000"),
+        ("(x + 1)^100000", "(x + 1)^100000"),
+        ("x^99999999999*x^99999999999", "x^199999999998"),
+    ] {
+        let e = ex.parse(text).unwrap();
+        assert_eq!(ex.to_text(e), printed, "{text}");
+    }
+}
+
+#[test]
+fn division_by_zero_stays_symbolic_and_evaluates_to_an_error() {
+    let mut ex = store();
+    let any = |_| Some(0.3);
+    for text in ["1/(x - x)", "1/0", "0^(-1)", "x/(m - m)", "0^(-2)", "m/(2*x - x - x)"] {
+        let e = ex.parse(text).unwrap();
+        let shown = ex.to_text(e);
+        assert!(shown.contains("0^("), "{text} printed as {shown}");
+        assert_eq!(ex.parse(&shown), Ok(e), "{text}: {shown}");
+        match ex.eval(e, &any) {
+            Err(SymError::DivisionByZero { expr }) => assert!(expr.starts_with("0^("), "{expr}"),
+            other => panic!("{text}: {other:?}"),
+        }
+        let c = ex.canonical(e);
+        assert!(matches!(ex.eval(c, &any), Err(SymError::DivisionByZero { .. })), "{text}");
+    }
+    // Zero only after the canonical form: the constructors keep the quotient, the
+    // canonical form finds the zero, and evaluation reports it.
+    let e = ex.parse("1/(sin(x)^2 + cos(x)^2 - 1)").unwrap();
+    match ex.eval(e, &any) {
+        Ok(v) => assert!(v.abs() > 1e10, "{v}"),
+        Err(err) => assert!(matches!(err, SymError::DivisionByZero { .. }), "{err}"),
+    }
+    let c = ex.canonical(e);
+    assert!(matches!(ex.eval(c, &any), Err(SymError::DivisionByZero { .. })), "{}", ex.to_text(c));
+    // `0/0`: the coefficient 0 absorbs `0^(-1)`, so it is 0 (see the README's Hardening
+    // table); were `0^(-1)` kept, evaluating it would be the error.
+    let e = ex.parse("0/0").unwrap();
+    match ex.eval(e, &any) {
+        Ok(v) => assert_eq!(v, 0.0),
+        Err(err) => assert!(matches!(err, SymError::DivisionByZero { .. }), "{err}"),
+    }
+    // `0^0` is 1 and `0^2` is 0: no error.
+    let e = ex.parse("0^0 + 0^2").unwrap();
+    assert_eq!(ex.eval(e, &any), Ok(1.0));
+}
+
+/// `models/double_pendulum.toml` with the masses replaced.
+fn pendulum_with_masses(m1: &str, m2: &str) -> String {
+    let source = std::fs::read_to_string(eom_tests::model_path("double_pendulum")).unwrap();
+    source
+        .replacen("name = \"m_1\"\nvalue = 1.0", &format!("name = \"m_1\"\nvalue = {m1}"), 1)
+        .replacen("name = \"m_2\"\nvalue = 1.0", &format!("name = \"m_2\"\nvalue = {m2}"), 1)
+}
+
+#[test]
+fn a_singular_mass_matrix_is_a_mech_error() {
+    for (m1, m2) in [("0.0", "0.0"), ("1.0", "0.0"), ("-1.0", "-1.0")] {
+        let source = pendulum_with_masses(m1, m2);
+        assert!(source.contains(&format!("value = {m1}")));
+        let system = eom_model::load_str(&source, "singular.toml").expect("the model loads");
+        match eom_mech::lagrange(&system) {
+            Err(err @ eom_mech::MechError::NotPositiveDefinite { .. }) => {
+                assert!(!err.to_string().is_empty());
+            }
+            Err(other) => panic!("m = ({m1}, {m2}): another error: {other}"),
+            Ok(_) => panic!("m = ({m1}, {m2}): derived a singular mass matrix"),
+        }
+    }
+    // A mass that is zero as written: the coordinate moves no mass.
+    let source = std::fs::read_to_string(eom_tests::model_path("double_pendulum"))
+        .unwrap()
+        .replace("mass = \"m_2\"", "mass = \"0\"")
+        .replace("inertia = \"m_2*l_2^2/12\"", "inertia = \"0\"");
+    if let Ok(system) = eom_model::load_str(&source, "massless.toml") {
+        let err = eom_mech::lagrange(&system).expect_err("no mass on theta_2");
+        assert!(!err.to_string().is_empty());
+    }
+}
+
+#[test]
+fn non_finite_parameters_are_refused() {
+    for value in ["nan", "inf", "-inf", "1e400"] {
+        let source = pendulum_with_masses(value, "1.0");
+        match eom_model::load_str(&source, "nonfinite.toml") {
+            Err(err) => {
+                let shown = err.to_string();
+                assert!(
+                    shown.contains("not a finite number") || shown.contains("overflowed"),
+                    "{value}: {shown}"
+                );
+            }
+            Ok(_) => panic!("a parameter {value} loads"),
+        }
+    }
+}
+
+/// Every model's derivation, printed every way and generated as code.
+fn outputs(name: &str) -> Vec<String> {
+    let eq = eom_tests::derive(name);
+    let code = eom_codegen::generate(&eq, &eom_codegen::Options::default()).expect("generates");
+    vec![
+        eom_report::text(&eq),
+        eom_report::latex(&eq),
+        eom_report::markdown(&eq),
+        eom_report::json(&eq).to_string(),
+        code,
+    ]
+}
+
+#[test]
+fn derivations_are_deterministic_in_one_process() {
+    for name in ["wheel_rod", "wheel_rod_motor", "double_pendulum", "cart_pole"] {
+        assert_eq!(outputs(name), outputs(name), "{name}");
+    }
+}
+
+/// The checked-in generated modules come from other processes (`cargo xtask codegen`):
+/// generating them here gives the same bytes.
+#[test]
+fn generated_code_matches_other_processes() {
+    let root = eom_tests::root();
+    let files = eom_codegen::checked_in::files(&root).expect("the models generate");
+    assert!(!files.is_empty());
+    for (path, text) in &files {
+        let disk = std::fs::read_to_string(path).expect("checked in");
+        assert!(disk == *text, "{} differs from a fresh generation", path.display());
+    }
+}
+
+/// The order in which unrelated symbols were declared (and so the ids of the nodes) does
+/// not change what is printed.
+#[test]
+fn declaration_order_does_not_change_the_output() {
+    let exprs = [
+        "m*l^2*dot(phi)^2/2 + m*g*l*cos(phi) + (x + phi)^3",
+        "sin(x + phi)^2 + cos(phi)*dot(x)*u/(m + l)",
+        "tan(2*phi) - exp(-x/l)*sqrt(g*l)",
+    ];
+    let print = |declare_first: &[&str], reverse: bool| {
+        let mut ex = Exprs::new();
+        for n in declare_first {
+            ex.plain(n);
+        }
+        let mut order: Vec<(&str, u8)> =
+            vec![("x", 0), ("phi", 0), ("m", 1), ("l", 1), ("g", 1), ("u", 2)];
+        if reverse {
+            order.reverse();
+        }
+        for (n, kind) in order {
+            match kind {
+                0 => ex.coordinate(n),
+                1 => ex.parameter(n),
+                _ => ex.input(n),
+            };
+        }
+        let x = ex.lookup("x").unwrap();
+        let mut out = Vec::new();
+        for text in exprs {
+            let e = ex.parse(text).unwrap();
+            let c = ex.canonical(e);
+            let d = ex.diff(c, x);
+            let dt = ex.dt(c);
+            for id in [e, c, d, dt] {
+                out.push(ex.to_text(id));
+                out.push(ex.to_latex(id));
+            }
+        }
+        out
+    };
+    let a = print(&[], false);
+    assert_eq!(a, print(&["zeta", "alpha", "k_9"], true));
+    assert_eq!(a, print(&["b", "a"], false));
+
+    // In a model: the parameters declared in another order.
+    let source = std::fs::read_to_string(eom_tests::model_path("double_pendulum")).unwrap();
+    let (head, rest) = source.split_once("[[parameters]]").unwrap();
+    let (params, tail) = rest.split_once("[[coordinates]]").unwrap();
+    let mut blocks: Vec<&str> = params.split("[[parameters]]").collect();
+    blocks.reverse();
+    let reordered = format!(
+        "{head}{}[[coordinates]]{tail}",
+        blocks.iter().map(|b| format!("[[parameters]]{}\n", b.trim_end())).collect::<String>()
+    );
+    assert_ne!(reordered, source);
+    let derive = |text: &str| {
+        let system = eom_model::load_str(text, "double_pendulum.toml").unwrap();
+        let eq = eom_mech::lagrange(&system).unwrap();
+        (eom_report::text(&eq), eom_report::latex(&eq))
+    };
+    let (text, latex) = derive(&source);
+    let (text2, latex2) = derive(&reordered);
+    assert_eq!(text, text2);
+    // The LaTeX lists the parameters in file order; the equations are the same.
+    let eqs = |l: &str| l.lines().filter(|l| l.contains("\\ddot")).collect::<Vec<_>>().join("\n");
+    assert_eq!(eqs(&latex), eqs(&latex2));
+}
+
+// Found by the fuzzers (`fuzz/`).
+
+/// `parse`: `x/3e-2143` kept `(3/10^2143)^(-1)` unfolded (above the 4096-bit fold bound)
+/// and printed it as `x/3/1000…`, which reads back as `x/(3*10^2143)`. A reciprocal is
+/// now always folded.
+#[test]
+fn the_reciprocal_of_a_huge_literal_prints_back_to_itself() {
+    let mut ex = store();
+    for text in ["x/3e-399", "1/3e-399", "x/1e400", "x/(7e-390)^4", "x*(3e-399)^-5"] {
+        let e = ex.parse(text).unwrap();
+        let shown = ex.to_text(e);
+        assert_eq!(ex.parse(&shown), Ok(e), "{text} printed as {shown}");
+    }
+    let e = ex.parse("x/3e-399").unwrap();
+    let shown = ex.to_text(e);
+    assert!(shown.starts_with("1000") && shown.ends_with("*x/3"), "{shown}");
+}
+
+/// The canonical form's former blow-ups, each the minimized input the fuzzer (or its seed)
+/// met: multiple angles above 32, powers of sines and of sums above 16 stay unexpanded.
+fn canonical_is_bounded(text: &str) {
+    let mut ex = Exprs::new();
+    let e = ex.parse_declaring(text).unwrap();
+    bounded(text, Duration::from_secs(5), || ex.canonical(e));
+}
+
+#[test]
+fn canonical_of_a_large_multiple_angle() {
+    canonical_is_bounded("sin(100000*x)");
+}
+
+#[test]
+fn canonical_of_a_multiple_angle() {
+    canonical_is_bounded("cos(1000*x)");
+}
+
+#[test]
+fn canonical_of_a_high_power_of_a_sine() {
+    canonical_is_bounded("sin(x)^100000");
+}
+
+#[test]
+fn canonical_of_a_power_of_a_trinomial() {
+    canonical_is_bounded("(a + b + c)^64");
+}
+
+#[test]
+fn a_product_of_huge_literals_is_bounded() {
+    // Literals are bounded to 1e±400 (beyond f64 anyway), so exact products stay small.
+    let mut ex = Exprs::new();
+    assert!(ex.parse("9e3999").is_err());
+    let text = vec!["9e399"; 20].join("*");
+    bounded("20 factors 9e399", Duration::from_secs(5), || {
+        let e = ex.parse(&text).unwrap();
+        let _ = ex.to_text(e);
+    });
+}
