@@ -4,18 +4,29 @@
 //!   the checked-in crate `crates/eom-models`.
 //! - `cargo xtask codegen --check` fails when a checked-in file is stale (the same check
 //!   runs in `cargo test`, see `crates/eom-models/tests/fresh.rs`).
+//! - `cargo xtask bench` prints how eom scales on n-link chains (`bench.rs`).
+//! - `cargo xtask bench-sympy` puts SymPy's `LagrangesMethod` next to it (`sympy.rs`).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 
+mod bench;
+mod sympy;
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("codegen") => codegen(args.iter().any(|a| a == "--check")),
+        Some("bench") => bench::run(&root(), &args[1..]),
+        Some("bench-sympy") => sympy::run(&root(), &args[1..]),
         _ => {
             eprintln!("usage: cargo xtask codegen [--check]");
+            eprintln!("       cargo xtask bench [--base cart|wheel] [--sizes 1,2,4] [--budget S]");
+            eprintln!(
+                "       cargo xtask bench-sympy [--base cart|wheel] [--sizes 1,2,4] [--timeout S]"
+            );
             return ExitCode::from(2);
         }
     };

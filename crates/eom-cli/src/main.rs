@@ -11,6 +11,7 @@ mod control_study;
 mod derive;
 mod linearize;
 mod lqr;
+mod model_cmd;
 mod paper;
 mod plot;
 mod reactions;
@@ -67,6 +68,9 @@ enum Command {
     /// The symbolic calculator: differentiate, simplify, print expressions.
     #[command(subcommand)]
     Sym(sym::SymCommand),
+    /// Generate model files: `eom model chain --links N [--base cart|wheel]`.
+    #[command(subcommand)]
+    Model(model_cmd::ModelCommand),
 }
 
 /// Why a command failed: usage errors exit 2 (like clap's own), the others 1.
@@ -132,6 +136,7 @@ fn main() -> ExitCode {
         Command::Lqr(args) => lqr::run(args),
         Command::ControlStudy(args) => control_study::run(args),
         Command::Sym(cmd) => sym::run(cmd).map_err(Failure::Other),
+        Command::Model(cmd) => model_cmd::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -122,12 +122,12 @@ fn matrix(rows: &[Vec<String>]) -> String {
 pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
     let sys = &eq.system;
     let mut ex = sys.exprs.clone();
+    let forms = Forms::new(eq, &mut ex);
     let n = eq.dof();
     let nu = sys.inputs.len();
     let ty = camel_case(&sys.name);
     let prefix = temporary_prefix(eq);
     let leaves = leaves(eq);
-    let text = |ex: &Exprs, id: Id| ex.to_text(id);
     let mut out = String::new();
     let mut stats = Stats::default();
 
@@ -207,14 +207,15 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
     let _ = writeln!(out, "pub fn new(params: Params<F>) -> Self {{ {ty} {{ params }} }}");
 
     let coord_names: Vec<&str> = sys.coordinates.iter().map(|c| c.name.as_str()).collect();
-    let mm: Vec<Id> = eq.mass_matrix.iter().flatten().copied().collect();
+    let mm: Vec<Id> = forms.mass_matrix.iter().flatten().copied().collect();
 
     // mass_matrix
     {
         let mut d = String::from("The mass matrix `M(q)`:\n\n```text\n");
         for (i, row) in eq.mass_matrix.iter().enumerate() {
             for (j, &m) in row.iter().enumerate() {
-                let _ = writeln!(d, "M[{}][{}] = {}", coord_names[i], coord_names[j], text(&ex, m));
+                let _ =
+                    writeln!(d, "M[{}][{}] = {}", coord_names[i], coord_names[j], doc_text(&ex, m));
             }
         }
         d.push_str("```");
@@ -232,17 +233,17 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
     {
         let mut d = String::from("The forcing `F(q, q̇, u)` of `M q̈ = F`:\n\n```text\n");
         for (i, &f) in eq.forcing.iter().enumerate() {
-            let _ = writeln!(d, "F[{}] = {}", coord_names[i], text(&ex, f));
+            let _ = writeln!(d, "F[{}] = {}", coord_names[i], doc_text(&ex, f));
         }
         d.push_str("```");
         doc(&mut out, &d);
         let mut em = Emitter::new(&ex, leaves.clone(), &prefix);
-        let codes = em.emit(&eq.forcing);
+        let codes = em.emit(&forms.forcing);
         let _ = writeln!(
             out,
             "pub fn forcing(&self, q: &[F; N], qd: &[F; N], u: &[F; NU]) -> [F; N] {{"
         );
-        out.push_str(&bindings(eq, &used(&ex, &eq.forcing), "q", Some("qd"), Some("u"), false));
+        out.push_str(&bindings(eq, &used(&ex, &forms.forcing), "q", Some("qd"), Some("u"), false));
         out.push_str(&em.lines.join("\n"));
         let _ = writeln!(out, "\n{}\n}}", array(&codes));
     }
@@ -292,7 +293,7 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
     }
 
     // accelerations and rhs share the M, F block.
-    let mf: Vec<Id> = mm.iter().chain(&eq.forcing).copied().collect();
+    let mf: Vec<Id> = mm.iter().chain(&forms.forcing).copied().collect();
     {
         doc(
             &mut out,
@@ -325,11 +326,17 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
     }
 
     // energies
-    for (name, e, what, with_qd) in [
-        ("kinetic_energy", eq.kinetic_energy, "The kinetic energy `K`", true),
-        ("potential_energy", eq.potential_energy, "The potential energy `Π`", false),
+    for (name, e, shown, what, with_qd) in [
+        ("kinetic_energy", forms.kinetic_energy, eq.kinetic_energy, "The kinetic energy `K`", true),
+        (
+            "potential_energy",
+            forms.potential_energy,
+            eq.potential_energy,
+            "The potential energy `Π`",
+            false,
+        ),
     ] {
-        doc(&mut out, &format!("{what}:\n\n```text\n{}\n```", text(&ex, e)));
+        doc(&mut out, &format!("{what}:\n\n```text\n{}\n```", doc_text(&ex, shown)));
         let mut em = Emitter::new(&ex, leaves.clone(), &prefix);
         let codes = em.emit(&[e]);
         if with_qd {
@@ -349,7 +356,7 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
     );
 
     if opts.jacobians {
-        jacobians(&mut out, eq, &mut ex, &leaves, &prefix, &mf, &mf_block_text);
+        jacobians(&mut out, eq, &forms, &mut ex, &leaves, &prefix, &mf, &mf_block_text);
     }
     let _ = writeln!(out, "}}");
 
@@ -386,9 +393,11 @@ fn mf_block_text(em: &mut Emitter, mf: &[Id], n: usize) -> String {
 }
 
 /// `∂ẋ/∂x` and `∂ẋ/∂u`, symbolic: with `a = M⁻¹F`, `∂a/∂s = M⁻¹(∂F/∂s − (∂M/∂s) a)`.
+#[allow(clippy::too_many_arguments)]
 fn jacobians(
     out: &mut String,
     eq: &Equations,
+    forms: &Forms,
     ex: &mut Exprs,
     leaves: &HashMap<Symbol, String>,
     prefix: &str,
@@ -409,17 +418,27 @@ fn jacobians(
     let states: Vec<Symbol> =
         eq.coordinates().into_iter().chain(eq.velocities.iter().copied()).collect();
     let mut columns: Vec<Id> = Vec::with_capacity(2 * n * n);
+    // Which state symbols each entry contains: most entries of a large model depend on a
+    // few states, and differentiating by the others is a walk for nothing.
+    let mut memo = HashMap::new();
+    let mut has = |ex: &Exprs, e: Id, s: Symbol| contains(ex, e, s, &mut memo);
     for &s in &states {
         for i in 0..n {
-            let df = ex.diff(eq.forcing[i], s);
+            let df =
+                if has(ex, forms.forcing[i], s) { ex.diff(forms.forcing[i], s) } else { ex.zero() };
             let mut terms = vec![df];
             for (j, &aj) in a.iter().enumerate() {
-                let dm = ex.diff(eq.mass_matrix[i][j], s);
+                if !has(ex, forms.mass_matrix[i][j], s) {
+                    continue;
+                }
+                let dm = ex.diff(forms.mass_matrix[i][j], s);
                 let t = ex.mul2(dm, aj);
                 terms.push(ex.neg(t));
             }
             let v = ex.add(&terms);
-            columns.push(ex.canonical(v));
+            // A row with factored entries is differentiated as factored: multiplying its
+            // derivative out would undo the factoring.
+            columns.push(if forms.factored_rows[i] { v } else { ex.canonical(v) });
         }
     }
     let inputs: Vec<Symbol> = eq.system.inputs.iter().map(|u| u.symbol).collect();
@@ -468,11 +487,11 @@ fn jacobians(
     doc(out, "The Jacobian `∂ẋ/∂u` of [`Self::rhs`] at `(x, u)`: rows by state, columns by input.");
     let _ =
         writeln!(out, "pub fn input_jacobian(&self, x: &[F; NX], u: &[F; NU]) -> [[F; NU]; NX] {{");
-    let mut need = used(ex, &mm_of(eq));
+    let mm: Vec<Id> = forms.mass_matrix.iter().flatten().copied().collect();
+    let mut need = used(ex, &mm);
     need.extend(used(ex, &bcols));
     out.push_str(&bindings(eq, &need, "x", None, Some("u"), true));
     let mut em = Emitter::new(ex, leaves.clone(), prefix);
-    let mm = mm_of(eq);
     let all: Vec<Id> = mm.iter().chain(&bcols).copied().collect();
     let codes = em.emit(&all);
     out.push_str(&em.lines.join("\n"));
@@ -491,8 +510,91 @@ fn jacobians(
     let _ = writeln!(out, "let _ = &eom_m;\neom_b\n}}");
 }
 
-fn mm_of(eq: &Equations) -> Vec<Id> {
-    eq.mass_matrix.iter().flatten().copied().collect()
+/// Whether `e` contains the symbol `s` (memoized per node and symbol).
+fn contains(ex: &Exprs, e: Id, s: Symbol, memo: &mut HashMap<(Id, Symbol), bool>) -> bool {
+    if let Some(&v) = memo.get(&(e, s)) {
+        return v;
+    }
+    let v = match ex.node(e) {
+        eom_sym::Node::Num(_) => false,
+        eom_sym::Node::Sym(t) => *t == s,
+        eom_sym::Node::Add(xs) | eom_sym::Node::Mul(xs) => {
+            xs.iter().any(|&x| contains(ex, x, s, memo))
+        }
+        eom_sym::Node::Pow(b, x) => contains(ex, *b, s, memo) || contains(ex, *x, s, memo),
+        eom_sym::Node::Call(_, a) => contains(ex, *a, s, memo),
+    };
+    memo.insert((e, s), v);
+    v
+}
+
+/// Sums of at least this many terms are factored before they are emitted (see
+/// [`eom_sym::Exprs::factor`]): the multiplied-out canonical form of a long chain's
+/// equations has `O(n³)` terms, the factored one `O(n²)`. Smaller sums of small models are
+/// emitted as derived, reading like the report; factoring would save them little.
+const FACTOR_MIN_TERMS: usize = 8;
+
+/// Models with more coordinates than this have every sum factored (where the solve is
+/// LDLᵀ rather than Cramer's rule, see `solve.rs`).
+const FACTOR_ALL_ABOVE: usize = 3;
+
+/// A doc comment shows an expression of at most this many terms; a larger one is
+/// summarized (`eom derive` prints it whole).
+const DOC_MAX_TERMS: usize = 16;
+
+/// The expressions as emitted: large sums factored, the others as derived.
+pub(crate) struct Forms {
+    mass_matrix: Vec<Vec<Id>>,
+    forcing: Vec<Id>,
+    kinetic_energy: Id,
+    potential_energy: Id,
+    /// Whether row `i` of `M` or `F[i]` was factored.
+    factored_rows: Vec<bool>,
+}
+
+impl Forms {
+    fn new(eq: &Equations, ex: &mut Exprs) -> Forms {
+        let n = eq.dof();
+        let mut all: Vec<Id> = eq.mass_matrix.iter().flatten().copied().collect();
+        all.extend(&eq.forcing);
+        all.push(eq.kinetic_energy);
+        all.push(eq.potential_energy);
+        let large: Vec<Id> = all
+            .iter()
+            .copied()
+            .filter(|&e| n > FACTOR_ALL_ABOVE || terms(ex, e) >= FACTOR_MIN_TERMS)
+            .collect();
+        let factored: HashMap<Id, Id> = large.iter().copied().zip(ex.factor_many(&large)).collect();
+        let form: Vec<Id> = all.iter().map(|e| factored.get(e).copied().unwrap_or(*e)).collect();
+        let mass_matrix: Vec<Vec<Id>> = form[..n * n].chunks(n).map(<[Id]>::to_vec).collect();
+        let forcing = form[n * n..n * n + n].to_vec();
+        let factored_rows = (0..n)
+            .map(|i| forcing[i] != eq.forcing[i] || mass_matrix[i] != eq.mass_matrix[i])
+            .collect();
+        Forms {
+            kinetic_energy: form[n * n + n],
+            potential_energy: form[n * n + n + 1],
+            mass_matrix,
+            forcing,
+            factored_rows,
+        }
+    }
+}
+
+/// Number of terms of a sum (1 for anything else).
+fn terms(ex: &Exprs, e: Id) -> usize {
+    match ex.node(e) {
+        eom_sym::Node::Add(ts) => ts.len(),
+        _ => 1,
+    }
+}
+
+/// An expression for a doc comment: its text, or for a large sum how many terms it has.
+fn doc_text(ex: &Exprs, e: Id) -> String {
+    match terms(ex, e) {
+        k if k > DOC_MAX_TERMS => format!("a sum of {k} terms (`eom derive` prints it)"),
+        _ => ex.to_text(e),
+    }
 }
 
 /// `impl Dynamics for Model<f64>`, for the eom runtime (named by full path).

@@ -1,7 +1,11 @@
 //! The linear solve `M y = b` for a fixed size, written out: Cramer's rule with one
-//! division for N ≤ 3 (cheapest there), an unrolled LDLᵀ factorization above.
+//! division for N ≤ 3 (cheapest there), an unrolled LDLᵀ factorization up to N = 16, and
+//! the same factorization in loops above (unrolled, it would be O(N³) lines).
 
 use std::fmt::Write;
+
+/// Above this size the LDLᵀ solve is written with loops instead of unrolled.
+const UNROLL_MAX: usize = 16;
 
 /// Source of `fn solve<F: Float>(m: &[[F; N]; N], b: &[F; N]) -> [F; N]`.
 pub(crate) fn solve_fn(n: usize) -> String {
@@ -9,7 +13,13 @@ pub(crate) fn solve_fn(n: usize) -> String {
     let _ = writeln!(
         out,
         "#[doc = \" Solves `M y = b` for symmetric positive definite `M` ({}).\"]",
-        if n <= 3 { "Cramer's rule" } else { "LDLᵀ, unrolled" }
+        if n <= 3 {
+            "Cramer's rule"
+        } else if n <= UNROLL_MAX {
+            "LDLᵀ, unrolled"
+        } else {
+            "LDLᵀ"
+        }
     );
     let _ = writeln!(
         out,
@@ -48,6 +58,49 @@ pub(crate) fn solve_fn(n: usize) -> String {
                 .map(|i| format!("(c0{i} * b[0] + c1{i} * b[1] + c2{i} * b[2]) * inv"))
                 .collect();
             let _ = writeln!(out, "[{}]", rows.join(", "));
+        }
+        _ if n > UNROLL_MAX => {
+            // M = L D Lᵀ with L unit lower triangular, in loops: unrolled, the solve would
+            // be O(N³) lines of source.
+            out.push_str(
+                "let mut l = [[F::zero(); N]; N];
+let mut w = [[F::zero(); N]; N];
+let mut r = [F::zero(); N];
+for j in 0..N {
+    let mut d = m[j][j];
+    for k in 0..j {
+        d = d - l[j][k] * w[j][k];
+    }
+    r[j] = F::one() / d;
+    for i in j + 1..N {
+        let mut wij = m[i][j];
+        for k in 0..j {
+            wij = wij - l[i][k] * w[j][k];
+        }
+        // w_ij = L_ij d_j, kept for the next columns.
+        w[i][j] = wij;
+        l[i][j] = wij * r[j];
+    }
+}
+let mut y = [F::zero(); N];
+for i in 0..N {
+    let mut yi = b[i];
+    for k in 0..i {
+        yi = yi - l[i][k] * y[k];
+    }
+    y[i] = yi;
+}
+let mut x = [F::zero(); N];
+for i in (0..N).rev() {
+    let mut xi = y[i] * r[i];
+    for k in i + 1..N {
+        xi = xi - l[k][i] * x[k];
+    }
+    x[i] = xi;
+}
+x
+",
+            );
         }
         _ => {
             // M = L D Lᵀ with L unit lower triangular.

@@ -59,11 +59,12 @@ fn numeric_mass_matrix(
             .map(|i| values[i])
             .or_else(|| eq.system.parameter_value(s))
     };
-    let mut m = Vec::with_capacity(eq.dof());
-    for row in &eq.mass_matrix {
-        m.push(ex.eval_many(row, &lookup)?);
-    }
-    Ok(m)
+    // All entries in one evaluation: they share subexpressions, and one walk of the DAG
+    // instead of one per row.
+    let n = eq.dof();
+    let all: Vec<eom_sym::Id> = eq.mass_matrix.iter().flatten().copied().collect();
+    let values = ex.eval_many(&all, &lookup)?;
+    Ok(values.chunks(n.max(1)).map(<[f64]>::to_vec).collect())
 }
 
 /// Whether the symmetric matrix `m` has a Cholesky factor (is positive definite).

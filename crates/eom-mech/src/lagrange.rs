@@ -6,6 +6,7 @@ use std::collections::HashMap;
 use eom_sym::{Exprs, Id, Symbol};
 
 use crate::equations::{BodyTerms, BodyTorque, Derivation, LagrangeTerms, LoadTerms, PointForce};
+use crate::inertial::product;
 use crate::{Equations, Load, LoadKind, MechError, Method, System};
 
 /// Derives the equations of motion of `system` by Lagrange's equations (9).
@@ -27,57 +28,59 @@ pub fn lagrange(system: &System) -> Result<Equations, MechError> {
     }
 
     let k_terms: Vec<Id> = bodies.iter().map(|b| b.kinetic_energy).collect();
+    // Sums of canonical expressions are canonical as they are (`add` collects like terms).
     let k = ex.add(&k_terms);
-    let k = ex.canonical(k);
     let mut pi_terms: Vec<Id> = bodies.iter().map(|b| b.potential_energy).collect();
     pi_terms.extend(loads.iter().filter_map(|l| l.potential));
     let pi = ex.add(&pi_terms);
-    let pi = ex.canonical(pi);
     let r_terms: Vec<Id> = loads.iter().filter_map(|l| l.dissipation).collect();
     let dissipation = ex.add(&r_terms);
-    let dissipation = ex.canonical(dissipation);
 
     // Generalized forces, eq. (10), summed over the loads.
     let mut generalized = Vec::with_capacity(n);
     for i in 0..n {
         let parts: Vec<Id> = loads.iter().map(|l| l.generalized[i]).collect();
-        let qi = ex.add(&parts);
-        generalized.push(ex.canonical(qi));
+        generalized.push(ex.add(&parts));
     }
 
     // Lagrange's equation (9) per coordinate; its residual is M q̈ − F.
+    let (lagrange, rows) = if crate::inertial::applies(system) {
+        crate::inertial::lagrange_terms(ex, system, &bodies, &pi_terms, &generalized, &q, &qd)
+    } else {
+        let (terms, residuals) = residual_route(ex, k, pi, &generalized, &q, &qd);
+        let rows = residuals
+            .into_iter()
+            .map(|r| crate::inertial::Row { accelerated: r, parts: Vec::new() })
+            .collect();
+        (terms, rows)
+    };
     let zero = ex.zero();
     let no_acceleration: HashMap<Id, Id> = qdd.iter().map(|&s| (ex.sym(s), zero)).collect();
-    let mut lagrange = Vec::with_capacity(n);
-    let mut mass_matrix = vec![vec![zero; n]; n];
+    let mut free_of_qdd = HashMap::new();
+    let mut mass_matrix = Vec::with_capacity(n);
     let mut forcing = Vec::with_capacity(n);
-    for i in 0..n {
-        let dk_dqd = ex.diff(k, qd[i]);
-        let dk_dqd = ex.canonical(dk_dqd);
-        let ddt = ex.dt(dk_dqd);
-        let ddt = ex.canonical(ddt);
-        let dk_dq = ex.diff(k, q[i]);
-        let dk_dq = ex.canonical(dk_dq);
-        let dpi_dq = ex.diff(pi, q[i]);
-        let dpi_dq = ex.canonical(dpi_dq);
-        let lhs = ex.sub(ddt, dk_dq);
-        let lhs = ex.add2(lhs, dpi_dq);
-        let residual = ex.sub(lhs, generalized[i]);
-        let residual = ex.canonical(residual);
-        for (j, &a) in qdd.iter().enumerate() {
-            let m = ex.diff(residual, a);
-            mass_matrix[i][j] = ex.canonical(m);
+    for row in &rows {
+        let split =
+            crate::inertial::split_row(ex, row.accelerated, &row.parts, &qdd, &mut free_of_qdd);
+        if let Some((m, f)) = split {
+            mass_matrix.push(m);
+            forcing.push(f);
+            continue;
         }
+        let mut all = vec![row.accelerated];
+        all.extend(&row.parts);
+        let residual = ex.add(&all);
+        let m: Vec<Id> = qdd
+            .iter()
+            .map(|&a| {
+                let m = ex.diff(residual, a);
+                ex.canonical(m)
+            })
+            .collect();
+        mass_matrix.push(m);
         let rest = ex.subs(residual, &no_acceleration);
         let f = ex.neg(rest);
         forcing.push(ex.canonical(f));
-        lagrange.push(LagrangeTerms {
-            dk_dqd,
-            ddt_dk_dqd: ddt,
-            dk_dq,
-            dpi_dq,
-            generalized_force: generalized[i],
-        });
     }
 
     let input_matrix =
@@ -101,6 +104,43 @@ pub fn lagrange(system: &System) -> Result<Equations, MechError> {
     Ok(equations)
 }
 
+/// The Lagrange terms and residual of eq. (9) per coordinate as the textbook writes them:
+/// `∂K/∂q̇ᵢ` of the canonical `K`, its time derivative, `∂K/∂qᵢ`, `∂Π/∂qᵢ`. The general
+/// route, for systems that [`crate::inertial`] does not cover.
+fn residual_route(
+    ex: &mut Exprs,
+    k: Id,
+    pi: Id,
+    generalized: &[Id],
+    q: &[Symbol],
+    qd: &[Symbol],
+) -> (Vec<LagrangeTerms>, Vec<Id>) {
+    let mut lagrange = Vec::with_capacity(q.len());
+    let mut residuals = Vec::with_capacity(q.len());
+    for i in 0..q.len() {
+        let dk_dqd = ex.diff(k, qd[i]);
+        let dk_dqd = ex.canonical(dk_dqd);
+        let ddt = ex.dt(dk_dqd);
+        let ddt = ex.canonical(ddt);
+        let dk_dq = ex.diff(k, q[i]);
+        let dk_dq = ex.canonical(dk_dq);
+        let dpi_dq = ex.diff(pi, q[i]);
+        let dpi_dq = ex.canonical(dpi_dq);
+        let lhs = ex.sub(ddt, dk_dq);
+        let lhs = ex.add2(lhs, dpi_dq);
+        let residual = ex.sub(lhs, generalized[i]);
+        residuals.push(ex.canonical(residual));
+        lagrange.push(LagrangeTerms {
+            dk_dqd,
+            ddt_dk_dqd: ddt,
+            dk_dq,
+            dpi_dq,
+            generalized_force: generalized[i],
+        });
+    }
+    (lagrange, residuals)
+}
+
 /// Positions, velocities and energies of each body (eq. 1, 12, 11).
 pub(crate) fn body_terms(
     ex: &mut Exprs,
@@ -114,19 +154,23 @@ pub(crate) fn body_terms(
             let vx = ex.dt(b.position[0]);
             let vy = ex.dt(b.position[1]);
             let velocity = [ex.canonical(vx), ex.canonical(vy)];
-            let vx2 = ex.powi(velocity[0], 2);
-            let vy2 = ex.powi(velocity[1], 2);
-            let v2 = ex.add2(vx2, vy2);
-            let mut k = ex.mul(&[half, b.mass, v2]);
+            // ½ m v·v + ½ Θ ω², multiplied out as products of canonical factors.
+            let half_m = ex.mul2(half, b.mass);
+            let half_m = ex.canonical(half_m);
+            let mut k = vec![
+                product(ex, &[half_m, velocity[0], velocity[0]]),
+                product(ex, &[half_m, velocity[1], velocity[1]]),
+            ];
             let angular_velocity = b.angle.map(|a| {
                 let w = ex.dt(a);
                 ex.canonical(w)
             });
             if let (Some(w), Some(inertia)) = (angular_velocity, b.inertia) {
-                let w2 = ex.powi(w, 2);
-                let kr = ex.mul(&[half, inertia, w2]);
-                k = ex.add2(k, kr);
+                let half_i = ex.mul2(half, inertia);
+                let half_i = ex.canonical(half_i);
+                k.push(product(ex, &[half_i, w, w]));
             }
+            let k = ex.add(&k);
             // Π = −m g·r
             let gx = ex.mul(&[gravity[0], b.position[0]]);
             let gy = ex.mul(&[gravity[1], b.position[1]]);
@@ -139,7 +183,7 @@ pub(crate) fn body_terms(
                 velocity,
                 angle: b.angle,
                 angular_velocity,
-                kinetic_energy: ex.canonical(k),
+                kinetic_energy: k,
                 potential_energy: ex.canonical(pi),
             }
         })
@@ -280,4 +324,52 @@ pub(crate) fn input_matrix(
         b.push(row);
     }
     Some(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::chain::{Base, chain};
+
+    /// The route through the bodies' accelerations gives the same canonical nodes as the
+    /// textbook route, term by term, and `M`, `F` read off the residual are its
+    /// derivatives.
+    #[test]
+    fn both_routes_give_the_same_nodes() {
+        for (links, base) in [(1, Base::Cart), (3, Base::Cart), (2, Base::Wheel), (4, Base::Wheel)]
+        {
+            let system = chain(links, base).unwrap();
+            assert!(crate::inertial::applies(&system));
+            let eq = lagrange(&system).unwrap();
+            let mut sys = eq.system.clone();
+            let ex = &mut sys.exprs;
+            let q = eq.coordinates();
+            let (terms, residuals) = residual_route(
+                ex,
+                eq.kinetic_energy,
+                eq.potential_energy,
+                &eq.generalized_forces,
+                &q,
+                &eq.velocities,
+            );
+            for (i, (old, new)) in terms.iter().zip(&eq.derivation.lagrange).enumerate() {
+                assert_eq!(old.dk_dqd, new.dk_dqd, "{links} {base:?} dK/dqd {i}");
+                assert_eq!(old.ddt_dk_dqd, new.ddt_dk_dqd, "{links} {base:?} ddt {i}");
+                assert_eq!(old.dk_dq, new.dk_dq, "{links} {base:?} dK/dq {i}");
+                assert_eq!(old.dpi_dq, new.dpi_dq, "{links} {base:?} dPi/dq {i}");
+            }
+            let zero = ex.zero();
+            let none: HashMap<Id, Id> =
+                eq.accelerations.iter().map(|&s| (ex.sym(s), zero)).collect();
+            for (i, &r) in residuals.iter().enumerate() {
+                for (j, &a) in eq.accelerations.iter().enumerate() {
+                    let m = ex.diff(r, a);
+                    assert_eq!(ex.canonical(m), eq.mass_matrix[i][j], "M[{i}][{j}]");
+                }
+                let rest = ex.subs(r, &none);
+                let f = ex.neg(rest);
+                assert_eq!(ex.canonical(f), eq.forcing[i], "F[{i}]");
+            }
+        }
+    }
 }

@@ -48,9 +48,11 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod chain;
 mod check;
 mod equations;
 mod error;
+mod inertial;
 mod lagrange;
 mod newton;
 mod system;

@@ -11,6 +11,8 @@ mod load;
 mod names;
 mod raw;
 pub mod units;
+mod write;
 
 pub use diag::{Diagnostic, ModelError, line_col};
 pub use load::{load_file, load_str};
+pub use write::{chain_file, to_toml};

@@ -14,11 +14,17 @@ use crate::{Func, Id, Node, Rational, SymError, Symbol, SymbolKind};
 #[derive(Debug, Clone)]
 pub struct Exprs {
     nodes: Vec<Node>,
-    index: HashMap<Node, Id>,
+    /// The id of every node, found by the node's hash: each node is stored once, in
+    /// `nodes`, and the table holds only ids.
+    index: hashbrown::HashTable<(u64, Id)>,
     symbols: Vec<SymbolInfo>,
+    /// Each symbol's position in the canonical order of symbols.
+    symbol_rank: Vec<u32>,
     by_name: HashMap<String, Symbol>,
     derivatives: HashMap<(Symbol, u8), Symbol>,
     pub(crate) canon_cache: crate::canon::CanonCache,
+    /// The id of −1, once it exists.
+    minus_one: Option<Id>,
 }
 
 impl Default for Exprs {
@@ -32,11 +38,13 @@ impl Exprs {
     pub fn new() -> Exprs {
         let mut exprs = Exprs {
             nodes: Vec::new(),
-            index: HashMap::new(),
+            index: hashbrown::HashTable::new(),
             symbols: Vec::new(),
+            symbol_rank: Vec::new(),
             by_name: HashMap::new(),
             derivatives: HashMap::new(),
             canon_cache: Default::default(),
+            minus_one: None,
         };
         exprs.intern(Node::Num(Rational::zero()));
         exprs.intern(Node::Num(Rational::one()));
@@ -59,12 +67,17 @@ impl Exprs {
     }
 
     pub(crate) fn intern(&mut self, node: Node) -> Id {
-        if let Some(&id) = self.index.get(&node) {
+        let hash = hash_node(&node);
+        let nodes = &self.nodes;
+        if let Some(&(_, id)) =
+            self.index.find(hash, |&(h, id)| h == hash && nodes[id.index()] == node)
+        {
             return id;
         }
         let id = Id(u32::try_from(self.nodes.len()).expect("more than 2^32 expression nodes"));
-        self.nodes.push(node.clone());
-        self.index.insert(node, id);
+        self.nodes.push(node);
+        // The table keeps each node's hash, so growing it never touches the nodes.
+        self.index.insert_unique(hash, (hash, id), |&(h, _)| h);
         id
     }
 
@@ -93,7 +106,24 @@ impl Exprs {
     fn push_symbol(&mut self, name: &str, kind: SymbolKind) -> Symbol {
         let s = Symbol(self.symbols.len() as u32);
         self.symbols.push(SymbolInfo { name: name.to_string(), kind });
+        // The rank of every symbol in the canonical order, so that comparing two symbols
+        // is comparing two integers (symbols are few; expressions compare them a lot).
+        let mut order: Vec<Symbol> = (0..self.symbols.len() as u32).map(Symbol).collect();
+        order.sort_by(|&x, &y| self.symbol_key(x).cmp(&self.symbol_key(y)).then(x.cmp(&y)));
+        self.symbol_rank.resize(order.len(), 0);
+        for (rank, x) in order.into_iter().enumerate() {
+            self.symbol_rank[x.index()] = rank as u32;
+        }
         s
+    }
+
+    /// What symbols are ordered by: name, then derivative order.
+    fn symbol_key(&self, s: Symbol) -> (&str, u8) {
+        let order = match self.symbol_kind(s) {
+            SymbolKind::Derivative { order, .. } => order,
+            _ => 0,
+        };
+        (self.symbol_name(s), order)
     }
 
     /// The `order`-th time derivative of `base`: a coordinate, or itself a derivative of
@@ -254,31 +284,76 @@ impl Exprs {
 
     /// `-a`.
     pub fn neg(&mut self, a: Id) -> Id {
-        let m1 = self.int(-1);
+        // A product keeps its factors and flips its coefficient: the node `mul` would
+        // build, without sorting and merging factors that are sorted and merged already.
+        if let Node::Mul(fs) = self.node(a) {
+            let factors: Vec<Id> = match self.node(fs[0]) {
+                Node::Num(c) => {
+                    let c = -c;
+                    let rest = &fs[1..];
+                    if let [f] = rest
+                        && matches!(self.node(*f), Node::Add(_))
+                    {
+                        // c·(a + b) is distributed by `mul`.
+                        let m1 = self.minus_one();
+                        return self.mul(&[m1, a]);
+                    }
+                    if c.is_one() {
+                        return match rest {
+                            [f] => *f,
+                            _ => self.intern(Node::Mul(rest.into())),
+                        };
+                    }
+                    let rest = rest.to_vec();
+                    let c = self.num(c);
+                    std::iter::once(c).chain(rest).collect()
+                }
+                _ => {
+                    let fs = fs.to_vec();
+                    let m1 = self.minus_one();
+                    std::iter::once(m1).chain(fs).collect()
+                }
+            };
+            return self.intern(Node::Mul(factors.into_boxed_slice()));
+        }
+        let m1 = self.minus_one();
         self.mul(&[m1, a])
+    }
+
+    /// The number −1 (built once: negation is everywhere).
+    fn minus_one(&mut self) -> Id {
+        match self.minus_one {
+            Some(id) => id,
+            None => {
+                let id = self.int(-1);
+                self.minus_one = Some(id);
+                id
+            }
+        }
     }
 
     /// The sum of `terms`, flattened, with like terms collected and numbers folded.
     pub fn add(&mut self, terms: &[Id]) -> Id {
         let mut constant = Rational::zero();
-        let mut split: Vec<(Id, Rational)> = Vec::with_capacity(terms.len());
+        // The non-number terms; like terms (equal but for the coefficient) are collected
+        // below without building their coefficient-free parts as nodes.
+        let mut split: Vec<Id> = Vec::with_capacity(terms.len());
         for &t in terms {
             match self.node(t) {
                 Node::Num(r) => constant = &constant + r,
                 Node::Add(ts) => {
-                    let ts = ts.clone();
                     for &u in ts.iter() {
-                        match self.node(u) {
+                        match &self.nodes[u.index()] {
                             Node::Num(r) => constant = &constant + r,
-                            _ => split.push(self.split_coefficient(u)),
+                            _ => split.push(u),
                         }
                     }
                 }
-                _ => split.push(self.split_coefficient(t)),
+                _ => split.push(t),
             }
         }
         if split.len() > 1 {
-            split.sort_by(|a, b| self.cmp_term(a.0, b.0));
+            split.sort_by(|&a, &b| self.cmp_rest(a, b));
         }
         let mut out: Vec<Id> = Vec::with_capacity(split.len() + 1);
         if !constant.is_zero() {
@@ -286,23 +361,54 @@ impl Exprs {
         }
         let mut i = 0;
         while i < split.len() {
-            let rest = split[i].0;
-            let mut c = split[i].1.clone();
             let mut j = i + 1;
-            while j < split.len() && split[j].0 == rest {
-                c = &c + &split[j].1;
+            while j < split.len() && self.same_rest(split[i], split[j]) {
                 j += 1;
             }
-            i = j;
-            if !c.is_zero() {
-                out.push(self.with_coefficient(c, rest));
+            if j == i + 1 {
+                // A term without a like term stays as it is: `c * rest` is `c * rest`.
+                out.push(split[i]);
+            } else {
+                let mut c = Rational::zero();
+                for &t in &split[i..j] {
+                    c = &c + &self.coefficient(t);
+                }
+                if !c.is_zero() {
+                    let (rest, _) = self.split_coefficient(split[i]);
+                    out.push(self.with_coefficient(c, rest));
+                }
             }
+            i = j;
         }
         match out.len() {
             0 => self.zero(),
             1 => out[0],
             _ => self.intern(Node::Add(out.into_boxed_slice())),
         }
+    }
+
+    /// The numeric coefficient of a non-number term: `3` of `3*x*y`, `1` of `x*y`.
+    fn coefficient(&self, t: Id) -> Rational {
+        if let Node::Mul(fs) = self.node(t)
+            && let Node::Num(c) = self.node(fs[0])
+        {
+            return c.clone();
+        }
+        Rational::one()
+    }
+
+    /// Whether two non-number terms differ at most in their coefficient.
+    fn same_rest(&self, a: Id, b: Id) -> bool {
+        a == b || self.factor_list(&a) == self.factor_list(&b)
+    }
+
+    /// The order of two non-number terms in a sum, by their coefficient-free parts (see
+    /// [`Exprs::cmp_factor_lists`]).
+    fn cmp_rest(&self, a: Id, b: Id) -> Ordering {
+        if a == b {
+            return Ordering::Equal;
+        }
+        self.cmp_factor_lists(self.factor_list(&a), self.factor_list(&b))
     }
 
     /// Splits a non-number term into (rest, coefficient): `3*x*y` → (`x*y`, 3).
@@ -343,12 +449,100 @@ impl Exprs {
 
     /// `a * b`.
     pub fn mul2(&mut self, a: Id, b: Id) -> Id {
-        self.mul(&[a, b])
+        self.merge_monomials(a, b).unwrap_or_else(|| self.mul(&[a, b]))
+    }
+
+    /// The product of factors taken in order from a canonical product, some left out (a
+    /// number only first): the node [`Exprs::mul`] would build, without its sorting.
+    /// Debug builds check that it is.
+    pub fn mul_sorted(&mut self, factors: &[Id]) -> Id {
+        let r = match factors {
+            [] => self.one(),
+            [f] => *f,
+            [c, f] if self.as_num(*c).is_some() && matches!(self.node(*f), Node::Add(_)) => {
+                self.mul(factors)
+            }
+            _ => self.intern(Node::Mul(factors.into())),
+        };
+        debug_assert_eq!(r, self.mul(factors), "mul_sorted of factors out of canonical order");
+        r
+    }
+
+    /// `a * b` for two monomials whose factors have no base in common: their factor lists
+    /// merged in canonical order, the coefficients multiplied. This is the node `mul`
+    /// builds, without its sorting and its powers: `None` (use `mul`) unless every factor
+    /// is a symbol, a function, or a symbol or function to a number, which `mul` leaves as
+    /// they are, and no base occurs in both.
+    fn merge_monomials(&mut self, a: Id, b: Id) -> Option<Id> {
+        let simple = |ex: &Exprs, f: Id| match ex.node(f) {
+            Node::Sym(_) | Node::Call(..) => true,
+            Node::Pow(base, e) => {
+                matches!(
+                    ex.node(*base),
+                    Node::Sym(_) | Node::Call(Func::Sin | Func::Cos | Func::Tan | Func::Ln, _)
+                ) && matches!(ex.node(*e), Node::Num(_))
+            }
+            _ => false,
+        };
+        let parts = |ex: &Exprs, m: Id| -> Option<(Option<Id>, Vec<Id>)> {
+            match ex.node(m) {
+                Node::Mul(fs) => {
+                    let (c, rest) = match ex.node(fs[0]) {
+                        Node::Num(_) => (Some(fs[0]), &fs[1..]),
+                        _ => (None, &fs[..]),
+                    };
+                    rest.iter().all(|&f| simple(ex, f)).then(|| (c, rest.to_vec()))
+                }
+                _ => simple(ex, m).then(|| (None, vec![m])),
+            }
+        };
+        let (ca, fa) = parts(self, a)?;
+        let (cb, fb) = parts(self, b)?;
+        let base = |ex: &Exprs, f: Id| match *ex.node(f) {
+            Node::Pow(b, _) => b,
+            _ => f,
+        };
+        let mut out = Vec::with_capacity(fa.len() + fb.len() + 1);
+        let (mut i, mut j) = (0, 0);
+        while i < fa.len() && j < fb.len() {
+            match self.cmp(base(self, fa[i]), base(self, fb[j])) {
+                Ordering::Less => {
+                    out.push(fa[i]);
+                    i += 1;
+                }
+                Ordering::Greater => {
+                    out.push(fb[j]);
+                    j += 1;
+                }
+                Ordering::Equal => return None,
+            }
+        }
+        out.extend_from_slice(&fa[i..]);
+        out.extend_from_slice(&fb[j..]);
+        let coef = match (ca, cb) {
+            (None, None) => None,
+            (Some(c), None) | (None, Some(c)) => Some(c),
+            (Some(x), Some(y)) => {
+                let c = self.as_num(x).expect("a number") * self.as_num(y).expect("a number");
+                match c {
+                    c if c.is_zero() => return None,
+                    c if c.is_one() => None,
+                    c => Some(self.num(c)),
+                }
+            }
+        };
+        if let Some(c) = coef {
+            out.insert(0, c);
+        }
+        Some(match out.len() {
+            1 => out[0],
+            _ => self.intern(Node::Mul(out.into_boxed_slice())),
+        })
     }
 
     /// `a / b`.
     pub fn div(&mut self, a: Id, b: Id) -> Id {
-        let m1 = self.int(-1);
+        let m1 = self.minus_one();
         let inv = self.pow(b, m1);
         self.mul(&[a, inv])
     }
@@ -356,16 +550,22 @@ impl Exprs {
     /// The product of `factors`, flattened, with powers of a common base collected and
     /// numbers folded; a number times a sum is distributed.
     pub fn mul(&mut self, factors: &[Id]) -> Id {
-        let mut coef = Rational::one();
-        let mut split: Vec<(Id, Id)> = Vec::with_capacity(factors.len());
+        // The coefficient; `None` is 1 (most products have none).
+        let mut coef: Option<Rational> = None;
+        let scale = |coef: &mut Option<Rational>, r: &Rational| {
+            *coef = Some(match coef.take() {
+                None => r.clone(),
+                Some(c) => &c * r,
+            });
+        };
+        let mut split: Vec<(Id, Id)> = Vec::with_capacity(factors.len() + 4);
         for &f in factors {
-            match self.node(f) {
-                Node::Num(r) => coef = &coef * r,
+            match &self.nodes[f.index()] {
+                Node::Num(r) => scale(&mut coef, r),
                 Node::Mul(fs) => {
-                    let fs = fs.clone();
                     for &g in fs.iter() {
-                        match self.node(g) {
-                            Node::Num(r) => coef = &coef * r,
+                        match &self.nodes[g.index()] {
+                            Node::Num(r) => scale(&mut coef, r),
                             _ => split.push(self.split_power(g)),
                         }
                     }
@@ -373,13 +573,16 @@ impl Exprs {
                 _ => split.push(self.split_power(f)),
             }
         }
-        if coef.is_zero() {
+        if coef.as_ref().is_some_and(Rational::is_zero) {
             return self.zero();
         }
         if split.len() > 1 {
             split.sort_by(|a, b| self.cmp(a.0, b.0));
         }
         let mut out: Vec<Id> = Vec::with_capacity(split.len() + 1);
+        // Whether a power folded into something with another base, so that `out` may be
+        // out of order (otherwise it is in the order of the bases, sorted above).
+        let mut reordered = false;
         let mut i = 0;
         while i < split.len() {
             let base = split[i].0;
@@ -395,30 +598,40 @@ impl Exprs {
             };
             i = j;
             let p = self.pow(base, exponent);
-            match self.node(p) {
-                Node::Num(r) => coef = &coef * r,
+            match &self.nodes[p.index()] {
+                Node::Num(r) => scale(&mut coef, r),
                 Node::Mul(fs) => {
                     // A power that split into factors, e.g. (4*x)^(1/2) → 2*x^(1/2).
+                    reordered = true;
                     for &g in fs.iter() {
-                        match self.node(g) {
-                            Node::Num(r) => coef = &coef * r,
+                        match &self.nodes[g.index()] {
+                            Node::Num(r) => scale(&mut coef, r),
                             _ => out.push(g),
                         }
                     }
                 }
-                _ => out.push(p),
+                Node::Pow(b, _) if *b == base => out.push(p),
+                _ => {
+                    reordered |= p != base;
+                    out.push(p);
+                }
             }
         }
-        if coef.is_zero() {
+        let coef = coef.filter(|c| !c.is_one());
+        if coef.as_ref().is_some_and(Rational::is_zero) {
             return self.zero();
         }
-        if out.len() > 1 {
+        if reordered && out.len() > 1 {
             // Powers that folded may have changed the order of bases; keep it canonical.
             out.sort_by(|&a, &b| self.cmp_factor(a, b));
         }
-        if out.len() == 1 && coef.is_one() {
-            return out[0];
-        }
+        let Some(coef) = coef else {
+            return match out.len() {
+                0 => self.one(),
+                1 => out[0],
+                _ => self.intern(Node::Mul(out.into_boxed_slice())),
+            };
+        };
         if out.is_empty() {
             return self.num(coef);
         }
@@ -432,15 +645,13 @@ impl Exprs {
             return self.add(&scaled);
         }
         let mut all = Vec::with_capacity(out.len() + 1);
-        if !coef.is_one() {
-            all.push(self.num(coef));
-        }
+        all.push(self.num(coef));
         all.extend(out);
         self.intern(Node::Mul(all.into_boxed_slice()))
     }
 
     /// Splits a factor into (base, exponent): `x^2` → (`x`, 2), `x` → (`x`, 1).
-    fn split_power(&mut self, f: Id) -> (Id, Id) {
+    fn split_power(&self, f: Id) -> (Id, Id) {
         match *self.node(f) {
             Node::Pow(b, e) => (b, e),
             _ => (f, self.one()),
@@ -471,6 +682,21 @@ impl Exprs {
 
     /// `base ^ exponent`, simplified where that is valid for all real values.
     pub fn pow(&mut self, base: Id, exponent: Id) -> Id {
+        // The common cases first, without cloning: x^1 = x, x^0 = 1 (ids 1 and 0 are the
+        // numbers 1 and 0), a symbol or function to a number.
+        if exponent == self.one() {
+            return base;
+        }
+        if exponent == self.zero() {
+            return self.one();
+        }
+        if matches!(
+            self.node(base),
+            Node::Sym(_) | Node::Call(Func::Sin | Func::Cos | Func::Tan | Func::Ln, _)
+        ) && matches!(self.node(exponent), Node::Num(_))
+        {
+            return self.intern(Node::Pow(base, exponent));
+        }
         let e_num = self.as_num(exponent).cloned();
         if let Some(e) = &e_num {
             if e.is_zero() {
@@ -599,7 +825,11 @@ impl Exprs {
             (Node::Num(x), Node::Num(y)) => x.cmp(y),
             (Node::Sym(x), Node::Sym(y)) => self.cmp_symbol(*x, *y),
             (Node::Call(f, x), Node::Call(g, y)) => {
-                f.name().cmp(g.name()).then_with(|| self.cmp(*x, *y))
+                if f == g {
+                    self.cmp(*x, *y)
+                } else {
+                    f.name().cmp(g.name())
+                }
             }
             (Node::Pow(b1, e1), Node::Pow(b2, e2)) => {
                 self.cmp(*b1, *b2).then_with(|| self.cmp(*e1, *e2))
@@ -619,16 +849,15 @@ impl Exprs {
 
     /// The order of terms in a sum: monomials compared factor by factor (by base, higher
     /// powers first), so `a^2 + 2*a*b + b^2` reads as one writes it.
-    pub(crate) fn cmp_term(&self, a: Id, b: Id) -> Ordering {
-        if a == b {
-            return Ordering::Equal;
-        }
-        let fa = self.factor_list(a);
-        let fb = self.factor_list(b);
+    fn cmp_factor_lists(&self, fa: &[Id], fb: &[Id]) -> Ordering {
         for (&x, &y) in fa.iter().zip(fb.iter()) {
+            if x == y {
+                continue;
+            }
             let (bx, ex) = self.base_exp(x);
             let (by, ey) = self.base_exp(y);
             let o = self.cmp(bx, by).then_with(|| match (self.as_num(ex), self.as_num(ey)) {
+                _ if ex == ey => Ordering::Equal,
                 (Some(p), Some(q)) => q.cmp(p),
                 _ => self.cmp(ey, ex),
             });
@@ -636,13 +865,18 @@ impl Exprs {
                 return o;
             }
         }
-        fa.len().cmp(&fb.len()).then_with(|| self.cmp(a, b))
+        fa.len().cmp(&fb.len())
     }
 
-    fn factor_list(&self, id: Id) -> Vec<Id> {
-        match self.node(id) {
-            Node::Mul(fs) => fs.iter().copied().filter(|&f| self.as_num(f).is_none()).collect(),
-            _ => vec![id],
+    /// The non-number factors of a term (a product's factors after its coefficient, or the
+    /// term itself).
+    fn factor_list<'a>(&'a self, id: &'a Id) -> &'a [Id] {
+        match &self.nodes[id.index()] {
+            Node::Mul(fs) => match self.node(fs[0]) {
+                Node::Num(_) => &fs[1..],
+                _ => fs,
+            },
+            _ => std::slice::from_ref(id),
         }
     }
 
@@ -653,14 +887,117 @@ impl Exprs {
         }
     }
 
+    /// Symbols by name, then derivative order, then declaration (precomputed ranks).
     fn cmp_symbol(&self, x: Symbol, y: Symbol) -> Ordering {
-        let key = |s: Symbol| {
-            let order = match self.symbol_kind(s) {
-                SymbolKind::Derivative { order, .. } => order,
-                _ => 0,
-            };
-            (self.symbol_name(s), order)
-        };
-        key(x).cmp(&key(y)).then(x.cmp(&y))
+        self.symbol_rank[x.index()].cmp(&self.symbol_rank[y.index()])
+    }
+}
+
+/// The hash of a node for the interning table: FxHash (one multiply per word), much
+/// faster than SipHash on the short slices of ids that nodes are. Nothing iterates the
+/// table, so the hash never shows in output.
+fn hash_node(node: &Node) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = FxHasher(0);
+    node.hash(&mut h);
+    h.finish()
+}
+
+#[derive(Default)]
+pub(crate) struct FxHasher(u64);
+
+/// Builds [`FxHasher`]s: for the crate's maps keyed by ids, which nothing iterates.
+pub(crate) type FxBuild = std::hash::BuildHasherDefault<FxHasher>;
+
+impl FxHasher {
+    const K: u64 = 0xf135_7aea_2e62_a9c5;
+
+    #[inline]
+    fn add(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(26) ^ word).wrapping_mul(Self::K);
+    }
+}
+
+impl std::hash::Hasher for FxHasher {
+    #[inline]
+    fn write(&mut self, bytes: &[u8]) {
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            self.add(u64::from_le_bytes(c.try_into().expect("8 bytes")));
+        }
+        let rest = chunks.remainder();
+        if !rest.is_empty() {
+            let mut word = [0u8; 8];
+            word[..rest.len()].copy_from_slice(rest);
+            self.add(u64::from_le_bytes(word) ^ ((rest.len() as u64) << 59));
+        }
+    }
+    #[inline]
+    fn write_u8(&mut self, i: u8) {
+        self.add(u64::from(i));
+    }
+    #[inline]
+    fn write_u32(&mut self, i: u32) {
+        self.add(u64::from(i));
+    }
+    #[inline]
+    fn write_u64(&mut self, i: u64) {
+        self.add(i);
+    }
+    #[inline]
+    fn write_usize(&mut self, i: usize) {
+        self.add(i as u64);
+    }
+    #[inline]
+    fn finish(&self) -> u64 {
+        // Spread the high bits down: hashbrown takes its control byte from the top 7 bits
+        // and its bucket from the low ones.
+        self.0.rotate_left(20)
+    }
+}
+
+#[cfg(test)]
+mod merge_tests {
+    use crate::Exprs;
+
+    /// `mul2`'s merge of monomials builds the node `mul` builds, for products of every
+    /// pair of a set of monomials (common bases, powers, functions, coefficients).
+    #[test]
+    fn merging_monomials_is_multiplying_them() {
+        let mut ex = Exprs::new();
+        ex.coordinate("x");
+        ex.coordinate("y");
+        ex.parameter("a");
+        ex.parameter("b");
+        let atoms = [
+            "x", "y", "a", "b", "sin(x)", "cos(x)", "cos(y)^2", "x^-1", "a^(1/2)", "2", "-1/3",
+            "dot(x)^2", "exp(a)", "ln(b)", "tan(y)", "sin(x)^3", "b^-2",
+        ];
+        let atoms: Vec<_> = atoms.iter().map(|t| ex.parse(t).unwrap()).collect();
+        let mut monomials = atoms.clone();
+        for (k, &p) in atoms.iter().enumerate() {
+            for &q in &atoms[k..] {
+                let r = ex.mul(&[p, q]);
+                monomials.push(r);
+                let s = ex.mul(&[r, atoms[(k * 7 + 3) % atoms.len()]]);
+                monomials.push(s);
+            }
+        }
+        for &p in &monomials {
+            for &q in &monomials {
+                let expected = ex.mul(&[p, q]);
+                assert_eq!(ex.mul2(p, q), expected, "{} * {}", ex.to_text(p), ex.to_text(q));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod size_tests {
+    /// Numbers are boxed so that a node is three words: the store of a long chain holds
+    /// over a million of them.
+    #[test]
+    fn a_node_is_small() {
+        assert!(std::mem::size_of::<crate::Node>() <= 24, "{}", std::mem::size_of::<crate::Node>());
     }
 }

@@ -31,6 +31,7 @@ mod equiv;
 mod error;
 mod eval;
 mod exprs;
+mod factor;
 mod latex;
 mod node;
 mod number;

@@ -13,24 +13,24 @@ const MAX_FOLD_BITS: u64 = 4096;
 
 /// An exact rational number.
 #[derive(Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
-pub struct Rational(BigRational);
+pub struct Rational(Box<BigRational>);
 
 impl Rational {
     /// The integer `n`.
     pub fn int(n: i64) -> Rational {
-        Rational(BigRational::from_integer(BigInt::from(n)))
+        Rational(Box::new(BigRational::from_integer(BigInt::from(n))))
     }
     /// The fraction `p/q`; `None` when `q` is zero.
     pub fn frac(p: i64, q: i64) -> Option<Rational> {
-        (q != 0).then(|| Rational(BigRational::new(BigInt::from(p), BigInt::from(q))))
+        (q != 0).then(|| Rational(Box::new(BigRational::new(BigInt::from(p), BigInt::from(q)))))
     }
     /// Zero.
     pub fn zero() -> Rational {
-        Rational(BigRational::zero())
+        Rational(Box::default())
     }
     /// One.
     pub fn one() -> Rational {
-        Rational(BigRational::one())
+        Rational(Box::new(BigRational::one()))
     }
     /// Parses a decimal or scientific literal (`12`, `0.15`, `1e-3`, `2.5E+2`) exactly.
     pub fn parse_decimal(text: &str) -> Option<Rational> {
@@ -58,11 +58,11 @@ impl Rational {
         }
         let ten = BigInt::from(10);
         let p = num_traits::pow(ten, scale.unsigned_abs() as usize);
-        Some(Rational(if scale >= 0 {
+        Some(Rational(Box::new(if scale >= 0 {
             BigRational::from_integer(numer * p)
         } else {
             BigRational::new(numer, p)
-        }))
+        })))
     }
     /// Whether this is zero.
     pub fn is_zero(&self) -> bool {
@@ -98,15 +98,15 @@ impl Rational {
     }
     /// Absolute value.
     pub fn abs(&self) -> Rational {
-        Rational(self.0.abs())
+        Rational(Box::new(self.0.abs()))
     }
     /// `1/self`, `None` for zero.
     pub fn recip(&self) -> Option<Rational> {
-        (!self.is_zero()).then(|| Rational(self.0.recip()))
+        (!self.is_zero()).then(|| Rational(Box::new(self.0.recip())))
     }
     /// The floor of `self` as an integer rational.
     pub fn floor(&self) -> Rational {
-        Rational(self.0.floor())
+        Rational(Box::new(self.0.floor()))
     }
     /// `self^n` for an integer `n`, or `None` when it is undefined (0^-n) or would exceed
     /// the size bound (so huge exponents stay symbolic instead of exhausting memory).
@@ -129,7 +129,7 @@ impl Rational {
             num_traits::pow(self.0.numer().clone(), e),
             num_traits::pow(self.0.denom().clone(), e),
         );
-        Some(Rational(if n > 0 { p } else { p.recip() }))
+        Some(Rational(Box::new(if n > 0 { p } else { p.recip() })))
     }
     /// The exact `q`-th root when it exists (`q ≥ 1`), e.g. `(4/9)^(1/2) = 2/3`.
     pub fn exact_root(&self, q: u32) -> Option<Rational> {
@@ -141,32 +141,132 @@ impl Rational {
             (num_traits::pow(r.clone(), q as usize) == n.abs())
                 .then(|| if n.is_negative() { -r } else { r })
         };
-        Some(Rational(BigRational::new(root(self.0.numer())?, root(self.0.denom())?)))
+        Some(Rational(Box::new(BigRational::new(root(self.0.numer())?, root(self.0.denom())?))))
     }
     /// Greatest common divisor of two integers' absolute values (as rationals).
     pub fn gcd_int(&self, other: &Rational) -> Rational {
-        Rational(BigRational::from_integer(self.0.numer().gcd(other.0.numer())))
+        Rational(Box::new(BigRational::from_integer(self.0.numer().gcd(other.0.numer()))))
     }
 }
 
-macro_rules! binop {
-    ($trait:ident, $method:ident) => {
-        impl std::ops::$trait<&Rational> for &Rational {
-            type Output = Rational;
-            fn $method(self, rhs: &Rational) -> Rational {
-                Rational(std::ops::$trait::$method(&self.0, &rhs.0))
+impl Rational {
+    /// Numerator and denominator as machine integers, when both fit (nearly always).
+    fn small(&self) -> Option<(i64, i64)> {
+        Some((self.0.numer().to_i64()?, self.0.denom().to_i64()?))
+    }
+
+    /// `p/q` from 128-bit parts (`q > 0`), reduced; `None` when it does not fit in i64.
+    fn from_parts(p: i128, q: i128) -> Option<Rational> {
+        let g = gcd_u128(p.unsigned_abs(), q.unsigned_abs()).max(1) as i128;
+        let (p, q) = (i64::try_from(p / g).ok()?, i64::try_from(q / g).ok()?);
+        Some(Rational(Box::new(BigRational::new_raw(BigInt::from(p), BigInt::from(q)))))
+    }
+}
+
+/// Binary GCD.
+fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if a == 0 || b == 0 {
+        return a | b;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+/// Greatest common divisor of two machine integers' magnitudes (binary GCD).
+fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
+    if a == 0 || b == 0 {
+        return a | b;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+impl Rational {
+    /// `p/q` (`q > 0`) from machine integers, reduced.
+    fn from_i64_parts(p: i64, q: i64) -> Rational {
+        let g = gcd_u64(p.unsigned_abs(), q.unsigned_abs()).max(1);
+        // (g divides both; i64::MIN / 1 is the only quotient that could overflow, and g
+        // is then 1 or a power of two that leaves it in range.)
+        let (p, q) = if g == 1 { (p, q) } else { (p / g as i64, q / g as i64) };
+        Rational(Box::new(BigRational::new_raw(BigInt::from(p), BigInt::from(q))))
+    }
+}
+
+// Coefficients are small: add and multiply them as machine integers when they fit, and
+// in big integers only when they do not (the result is the same normalized fraction).
+impl std::ops::Add<&Rational> for &Rational {
+    type Output = Rational;
+    fn add(self, rhs: &Rational) -> Rational {
+        if let (Some((a, b)), Some((c, d))) = (self.small(), rhs.small()) {
+            if b == d {
+                if let Some(p) = a.checked_add(c) {
+                    return Rational::from_i64_parts(p, b);
+                }
+            } else if let (Some(ad), Some(cb), Some(q)) =
+                (a.checked_mul(d), c.checked_mul(b), b.checked_mul(d))
+                && let Some(p) = ad.checked_add(cb)
+            {
+                return Rational::from_i64_parts(p, q);
+            }
+            let (a, b, c, d) = (i128::from(a), i128::from(b), i128::from(c), i128::from(d));
+            if let Some(r) = Rational::from_parts(a * d + c * b, b * d) {
+                return r;
             }
         }
-    };
+        Rational(Box::new(&*self.0 + &*rhs.0))
+    }
 }
-binop!(Add, add);
-binop!(Sub, sub);
-binop!(Mul, mul);
+
+impl std::ops::Sub<&Rational> for &Rational {
+    type Output = Rational;
+    fn sub(self, rhs: &Rational) -> Rational {
+        self + &-rhs
+    }
+}
+
+impl std::ops::Mul<&Rational> for &Rational {
+    type Output = Rational;
+    fn mul(self, rhs: &Rational) -> Rational {
+        if let (Some((a, b)), Some((c, d))) = (self.small(), rhs.small()) {
+            if let (Some(p), Some(q)) = (a.checked_mul(c), b.checked_mul(d)) {
+                if q == 1 {
+                    return Rational(Box::new(BigRational::from_integer(BigInt::from(p))));
+                }
+                return Rational::from_i64_parts(p, q);
+            }
+            let (a, b, c, d) = (i128::from(a), i128::from(b), i128::from(c), i128::from(d));
+            if let Some(r) = Rational::from_parts(a * c, b * d) {
+                return r;
+            }
+        }
+        Rational(Box::new(&*self.0 * &*rhs.0))
+    }
+}
 
 impl std::ops::Neg for &Rational {
     type Output = Rational;
     fn neg(self) -> Rational {
-        Rational(-&self.0)
+        Rational(Box::new(-&*self.0))
     }
 }
 
@@ -209,5 +309,34 @@ mod tests {
         assert_eq!(Rational::int(3).pow_int(1 << 40), None);
         assert_eq!(Rational::frac(4, 9).unwrap().exact_root(2), Rational::frac(2, 3));
         assert_eq!(Rational::int(2).exact_root(2), None);
+    }
+}
+
+#[cfg(test)]
+mod small_arithmetic {
+    use super::*;
+
+    /// The machine-integer fast path gives the big-integer result, including at the edges
+    /// of i64 where it must fall back.
+    #[test]
+    fn fast_path_matches_big_integers() {
+        let values = [
+            Rational::int(0),
+            Rational::int(1),
+            Rational::int(-3),
+            Rational::frac(1, 2).unwrap(),
+            Rational::frac(-7, 12).unwrap(),
+            Rational::frac(i64::MAX, 3).unwrap(),
+            Rational::frac(3, i64::MAX).unwrap(),
+            Rational::int(i64::MIN),
+            Rational::frac(-5, i64::MAX - 1).unwrap(),
+        ];
+        for a in &values {
+            for b in &values {
+                assert_eq!(a + b, Rational(Box::new(&*a.0 + &*b.0)), "{a} + {b}");
+                assert_eq!(a - b, Rational(Box::new(&*a.0 - &*b.0)), "{a} - {b}");
+                assert_eq!(a * b, Rational(Box::new(&*a.0 * &*b.0)), "{a} * {b}");
+            }
+        }
     }
 }

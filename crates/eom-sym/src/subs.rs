@@ -46,13 +46,17 @@ impl Exprs {
     /// The ids of every node reachable from `roots`, in increasing order, so children come
     /// before parents (the order in which to evaluate them). Iterative: no recursion depth.
     pub fn reachable(&self, roots: &[Id]) -> Vec<Id> {
-        let mut seen = vec![false; self.len()];
+        // One bit per node of the store: a walk from a small root in a large store clears
+        // an eighth of what a `Vec<bool>` would.
+        let mut seen = vec![0u64; self.len().div_ceil(64)];
         let mut stack: Vec<Id> = roots.to_vec();
         let mut out = Vec::new();
         while let Some(id) = stack.pop() {
-            if std::mem::replace(&mut seen[id.index()], true) {
+            let (word, bit) = (id.index() / 64, 1u64 << (id.index() % 64));
+            if seen[word] & bit != 0 {
                 continue;
             }
+            seen[word] |= bit;
             out.push(id);
             match self.node(id) {
                 Node::Num(_) | Node::Sym(_) => {}

@@ -1,0 +1,52 @@
+//! `eom-bench`: one chain measured in a process of its own, so that its peak memory is its
+//! own. `cargo xtask bench` runs it once per size and prints the table.
+//!
+//! ```text
+//! eom-bench one LINKS [cart|wheel] [--budget SECONDS] [--jacobians]   # one JSON line
+//! eom-bench model LINKS [cart|wheel]                                   # the model file
+//! ```
+
+use std::process::ExitCode;
+use std::time::Duration;
+
+use anyhow::{Context, Result, bail};
+use eom_mech::chain::Base;
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let links: usize = args
+        .get(1)
+        .context("usage: eom-bench one|model LINKS [cart|wheel] [--budget S] [--jacobians]")?
+        .parse()
+        .context("LINKS is a number")?;
+    let base = match args.get(2).filter(|a| !a.starts_with("--")) {
+        Some(b) => Base::from_name(b).with_context(|| format!("unknown base `{b}`"))?,
+        None => Base::Cart,
+    };
+    let budget = match args.iter().position(|a| a == "--budget") {
+        Some(k) => args.get(k + 1).context("--budget SECONDS")?.parse::<f64>()?,
+        None => 1.0,
+    };
+    let jacobians = args.iter().any(|a| a == "--jacobians");
+    match args[0].as_str() {
+        "one" => {
+            let mut m =
+                eom_bench::measure(links, base, Duration::from_secs_f64(budget), jacobians)?;
+            m.peak_kib = eom_bench::peak_kib();
+            println!("{}", eom_bench::to_json(&m));
+        }
+        "model" => print!("{}", eom_bench::model_file(links, base)?),
+        other => bail!("unknown command `{other}`"),
+    }
+    Ok(())
+}

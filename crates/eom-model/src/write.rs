@@ -1,0 +1,206 @@
+//! A [`System`] written back as a model file: what `eom model chain` prints.
+//!
+//! Every expression is printed with [`eom_sym::Exprs::to_text`], which the parser reads back
+//! to the same node, so loading the text gives a system with the same equations. A body's
+//! angle that is a definition's value is written as the definition's name (`angle = "psi"`).
+
+use std::fmt::Write;
+
+use eom_mech::{ContactKind, JointKind, LoadKind, ReactionComponent, System};
+use eom_sym::Id;
+
+/// The model file of `sys`, starting with `header` as `#` comment lines (may be empty).
+pub fn to_toml(sys: &System, header: &str) -> String {
+    let ex = &sys.exprs;
+    let expr = |id: Id| -> String {
+        match sys.definitions.iter().find(|d| d.value == id) {
+            Some(d) => quote(&d.name),
+            None => quote(&ex.to_text(id)),
+        }
+    };
+    let vector =
+        |v: [Id; 2]| format!("[{}, {}]", quote(&ex.to_text(v[0])), quote(&ex.to_text(v[1])));
+    let mut out = String::new();
+    for line in header.lines() {
+        let _ = writeln!(out, "{}", format!("# {line}").trim_end());
+    }
+    let _ = writeln!(out, "name = {}", quote(&sys.name));
+    if !sys.title.is_empty() {
+        let _ = writeln!(out, "title = {}", quote(&sys.title));
+    }
+    if !sys.description.is_empty() {
+        let _ = writeln!(out, "description = {}", quote(&sys.description));
+    }
+    if sys.gravity.iter().any(|&g| !ex.is_zero(g)) {
+        let _ = writeln!(out, "gravity = {}", vector(sys.gravity));
+    }
+    for p in &sys.parameters {
+        let q = &p.quantity;
+        let _ = writeln!(out, "\n[[parameters]]\nname = {}\nvalue = {:?}", quote(&q.name), p.value);
+        optional(&mut out, "unit", &q.unit);
+        optional(&mut out, "description", &q.description);
+    }
+    for (table, list) in [("coordinates", &sys.coordinates), ("inputs", &sys.inputs)] {
+        for q in list {
+            let _ = writeln!(out, "\n[[{table}]]\nname = {}", quote(&q.name));
+            optional(&mut out, "unit", &q.unit);
+            optional(&mut out, "description", &q.description);
+        }
+    }
+    for d in &sys.definitions {
+        let _ = writeln!(
+            out,
+            "\n[[definitions]]\nname = {}\nvalue = {}",
+            quote(&d.name),
+            quote(&ex.to_text(d.value))
+        );
+        optional(&mut out, "description", &d.description);
+    }
+    for b in &sys.bodies {
+        let _ = writeln!(out, "\n[[bodies]]\nname = {}\nmass = {}", quote(&b.name), expr(b.mass));
+        if let Some(i) = b.inertia {
+            let _ = writeln!(out, "inertia = {}", expr(i));
+        }
+        let _ = writeln!(out, "position = {}", vector(b.position));
+        if let Some(a) = b.angle {
+            let _ = writeln!(out, "angle = {}", expr(a));
+        }
+        optional(&mut out, "description", &b.description);
+    }
+    for l in &sys.loads {
+        let kind = match &l.kind {
+            LoadKind::Force { .. } => "force",
+            LoadKind::Torque { .. } => "torque",
+            LoadKind::Couple { .. } => "couple",
+            LoadKind::Spring { .. } => "spring",
+            LoadKind::Damper { .. } => "damper",
+            LoadKind::Generalized { .. } => "generalized",
+        };
+        let _ = writeln!(out, "\n[[loads]]\ntype = {}", quote(kind));
+        optional(&mut out, "name", &l.name);
+        match &l.kind {
+            LoadKind::Force { force, point, on } => {
+                if let Some(on) = on {
+                    let _ = writeln!(out, "on = {}", quote(on));
+                }
+                let _ = writeln!(out, "force = {}\npoint = {}", vector(*force), vector(*point));
+            }
+            LoadKind::Torque { on, torque, reaction } => {
+                let _ = writeln!(out, "on = {}\ntorque = {}", quote(on), expr(*torque));
+                if let Some(r) = reaction {
+                    let _ = writeln!(out, "reaction = {}", quote(r));
+                }
+            }
+            LoadKind::Couple { on, torque, radius } => {
+                let _ = writeln!(
+                    out,
+                    "on = {}\ntorque = {}\nradius = {}",
+                    quote(on),
+                    expr(*torque),
+                    expr(*radius)
+                );
+            }
+            LoadKind::Spring { stiffness, extension } => {
+                let _ = writeln!(
+                    out,
+                    "stiffness = {}\nextension = {}",
+                    expr(*stiffness),
+                    expr(*extension)
+                );
+            }
+            LoadKind::Damper { coefficient, rate } => {
+                let _ =
+                    writeln!(out, "coefficient = {}\nrate = {}", expr(*coefficient), expr(*rate));
+            }
+            LoadKind::Generalized { coordinate, value } => {
+                let _ =
+                    writeln!(out, "coordinate = {}\nvalue = {}", quote(coordinate), expr(*value));
+            }
+        }
+        optional(&mut out, "description", &l.description);
+    }
+    for j in &sys.joints {
+        let kind = match j.kind {
+            JointKind::Revolute => "revolute",
+        };
+        let bodies: Vec<String> =
+            j.bodies.iter().map(|b| quote(b.as_deref().unwrap_or("ground"))).collect();
+        let _ = writeln!(
+            out,
+            "\n[[joints]]\ntype = {}\nname = {}\nbodies = [{}]\npoint = {}\nreactions = {}",
+            quote(kind),
+            quote(&j.name),
+            bodies.join(", "),
+            vector(j.point),
+            reactions(&j.reactions)
+        );
+        optional(&mut out, "description", &j.description);
+    }
+    for c in &sys.contacts {
+        let kind = match c.kind {
+            ContactKind::Rolling => "rolling",
+            ContactKind::Sliding => "sliding",
+        };
+        let _ = writeln!(
+            out,
+            "\n[[contacts]]\ntype = {}\nname = {}\nbody = {}\npoint = {}\nreactions = {}",
+            quote(kind),
+            quote(&c.name),
+            quote(&c.body),
+            vector(c.point),
+            reactions(&c.reactions)
+        );
+        optional(&mut out, "description", &c.description);
+    }
+    out
+}
+
+fn reactions(rs: &[ReactionComponent]) -> String {
+    let items: Vec<String> = rs
+        .iter()
+        .map(|r| quote(&format!("{}{}", if r.negated { "-" } else { "" }, r.name)))
+        .collect();
+    format!("[{}]", items.join(", "))
+}
+
+fn optional(out: &mut String, key: &str, value: &str) {
+    if !value.is_empty() {
+        let _ = writeln!(out, "{key} = {}", quote(value));
+    }
+}
+
+/// A TOML basic string.
+fn quote(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            c if c.is_control() => {
+                let _ = write!(out, "\\u{:04X}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// The model file of the `links`-link chain on `base` ([`eom_mech::chain::chain`]), as
+/// `eom model chain --links N --base cart|wheel` prints it. Loading it gives the same
+/// equations as the system built in code.
+pub fn chain_file(
+    links: usize,
+    base: eom_mech::chain::Base,
+) -> Result<String, eom_mech::MechError> {
+    let sys = eom_mech::chain::chain(links, base)?;
+    let header = format!(
+        "Generated by `eom model chain --links {links} --base {}`.\n{}, inertia m l^2/12\nabout each centre; absolute angles theta_i from the upward vertical, counter-clockwise\npositive. Link i runs from the end of link i-1 (the base's centre for i = 1).",
+        base.name(),
+        eom_mech::chain::title(links, base)
+    );
+    Ok(to_toml(&sys, &header))
+}

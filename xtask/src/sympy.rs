@@ -1,0 +1,160 @@
+//! `cargo xtask bench-sympy`: eom and SymPy's `LagrangesMethod` on the same chains, in
+//! the same run: for each size, eom's derivation (model file → `Equations`, in its own
+//! process) and `xtask/sympy_chain.py` (the chain written identically in
+//! `sympy.physics.mechanics`), each SymPy size given a time limit; then the operation
+//! counts of eom's generated `rhs` and of SymPy's `cse()` of the same M and F.
+//!
+//! ```text
+//! cargo xtask bench-sympy [--base cart|wheel] [--sizes 1,2,4,8,16,32,64] [--timeout SECONDS]
+//! ```
+//!
+//! Needs `python3` with SymPy (`pip install sympy`); says so and fails without it.
+
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use serde_json::Value;
+
+use crate::bench::{BenchArgs, build_bench, derive_time, machine, measure, num, secs};
+
+/// What SymPy did for one size.
+enum Outcome {
+    /// Derived in `derive_s`; `cse_ops` when the count finished too.
+    Done { derive_s: f64, cse_ops: Option<u64> },
+    /// No result within the time limit.
+    TimedOut,
+    /// The script failed.
+    Failed(String),
+}
+
+/// Fails with what to install when `python3 -c "import sympy"` does not work.
+fn check_sympy() -> Result<String> {
+    let out =
+        Command::new("python3").args(["-c", "import sympy; print(sympy.__version__)"]).output();
+    match out {
+        Ok(o) if o.status.success() => Ok(String::from_utf8_lossy(&o.stdout).trim().to_string()),
+        Ok(o) => bail!(
+            "SymPy is not installed for python3 ({}).\nInstall it with `pip install sympy` and run `cargo xtask bench-sympy` again.",
+            String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("import failed").trim()
+        ),
+        Err(e) => bail!(
+            "python3 is not available ({e}).\nInstall Python 3 and SymPy (`pip install sympy`) and run `cargo xtask bench-sympy` again."
+        ),
+    }
+}
+
+/// Runs the SymPy script for one size: the derivation within `limit`, then the `cse()`
+/// count within `limit` more. The child is killed (by its id) when it overruns.
+fn sympy(script: &Path, links: usize, base: &str, limit: Duration) -> Result<Outcome> {
+    let mut child = Command::new("python3")
+        .arg(script)
+        .args([links.to_string(), base.to_string()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .context("starting python3")?;
+    let stdout = child.stdout.take().context("the script's stdout")?;
+    let (tx, rx) = mpsc::channel::<String>();
+    let reader = std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let next = |deadline: Instant| -> Option<Value> {
+        let left = deadline.saturating_duration_since(Instant::now());
+        let line = rx.recv_timeout(left).ok()?;
+        serde_json::from_str(&line).ok()
+    };
+    let outcome = match next(Instant::now() + limit) {
+        None => {
+            let _ = child.kill();
+            let status = child.wait()?;
+            if status.success() || status.code().is_none() {
+                Outcome::TimedOut
+            } else {
+                let mut err = String::new();
+                if let Some(mut e) = child.stderr.take() {
+                    let _ = std::io::Read::read_to_string(&mut e, &mut err);
+                }
+                Outcome::Failed(err.lines().last().unwrap_or("failed").to_string())
+            }
+        }
+        Some(first) => {
+            let derive_s = num(&first, "derive_s");
+            let cse_ops = next(Instant::now() + limit).and_then(|v| v["cse_ops"].as_u64());
+            let _ = child.kill();
+            let _ = child.wait();
+            Outcome::Done { derive_s, cse_ops }
+        }
+    };
+    let _ = reader.join();
+    Ok(outcome)
+}
+
+/// `cargo xtask bench-sympy`.
+pub fn run(root: &Path, args: &[String]) -> Result<()> {
+    let version = check_sympy()?;
+    let bench = BenchArgs::parse(args)?;
+    let limit = match args.iter().position(|a| a == "--timeout") {
+        Some(k) => args.get(k + 1).context("--timeout SECONDS")?.parse::<f64>()?,
+        None => 120.0,
+    };
+    let limit = Duration::from_secs_f64(limit);
+    let script = root.join("xtask/sympy_chain.py");
+    let bin = build_bench(root)?;
+    let header = machine();
+    let mut rows = Vec::new();
+    let mut gave_up: Option<usize> = None;
+    for &n in &bench.sizes {
+        eprintln!("n = {n}: eom…");
+        let ours = measure(&bin, n, &bench)?;
+        let theirs = match gave_up {
+            Some(_) => Outcome::TimedOut,
+            None => {
+                eprintln!("n = {n}: SymPy (limit {} s)…", limit.as_secs_f64());
+                sympy(&script, n, &bench.base, limit)?
+            }
+        };
+        if matches!(theirs, Outcome::TimedOut) && gave_up.is_none() {
+            gave_up = Some(n);
+        }
+        rows.push((n, ours, theirs));
+    }
+    println!(
+        "`cargo xtask bench-sympy --base {}` — {header}; SymPy {version}, limit {} s per size.\n",
+        bench.base,
+        limit.as_secs_f64()
+    );
+    println!(
+        "| links | eom: derive (file → Equations) | SymPy: LagrangesMethod | SymPy / eom | eom: rhs ops after CSE | SymPy: count_ops after cse() | eom / SymPy |"
+    );
+    println!("|---:|---:|---:|---:|---:|---:|---:|");
+    for (n, ours, theirs) in &rows {
+        // Wall clock on both sides: SymPy's time is its process's wall clock too.
+        let derive = derive_time(ours).0;
+        let ops = ours["rhs_ops"]["total"].as_u64().unwrap_or(0);
+        let (t, ratio, cse, op_ratio) = match theirs {
+            Outcome::Done { derive_s, cse_ops } => (
+                secs(*derive_s),
+                format!("{:.0}×", derive_s / derive),
+                cse_ops.map_or("—".into(), |c| c.to_string()),
+                cse_ops.map_or("—".into(), |c| format!("{:.2}", ops as f64 / c as f64)),
+            ),
+            Outcome::TimedOut => match gave_up {
+                Some(first) if first < *n => {
+                    (format!("not run (n = {first} timed out)"), "—".into(), "—".into(), "—".into())
+                }
+                _ => (format!("> {} s", limit.as_secs_f64()), "—".into(), "—".into(), "—".into()),
+            },
+            Outcome::Failed(e) => (format!("failed: {e}"), "—".into(), "—".into(), "—".into()),
+        };
+        println!("| {n} | {} | {t} | {ratio} | {ops} | {cse} | {op_ratio} |", secs(derive));
+    }
+    Ok(())
+}

@@ -1,0 +1,111 @@
+#!/usr/bin/env python3
+"""SymPy's LagrangesMethod on the chains of `eom model chain`, for `cargo xtask bench-sympy`.
+
+    python3 xtask/sympy_chain.py LINKS cart|wheel
+
+The chain is written exactly as eom's (crates/eom-mech/src/chain.rs): the base at (x, 0)
+-- a cart (a particle of mass m_c driven by a horizontal force F), or a wheel (mass m_w,
+inertia Theta_w, radius r, rolling without slip: angle psi = -x/r, driven by a torque T
+on the wheel) -- and n uniform rods, link i of mass m_i, length l_i and inertia
+m_i l_i^2/12 about its centre, at the absolute angle theta_i from the upward vertical,
+counter-clockwise positive: link i runs from the end of link i-1 along
+[-sin theta_i, cos theta_i]. Gravity is -g along y.
+
+Prints one JSON line as soon as the derivation is done ("derive_s": bodies, Lagrangian,
+LagrangesMethod.form_lagranges_equations, mass_matrix and forcing), then a second one with
+the operation count of M (upper triangle, M is symmetric) and F after sympy.cse(): the
+count_ops of every replacement and every reduced expression, with the coordinates'
+functions of time replaced by plain symbols first.
+"""
+
+import json
+import sys
+import time
+
+
+def chain(n, base):
+    import sympy as sm
+    import sympy.physics.mechanics as me
+
+    t = me.dynamicsymbols._t
+    x = me.dynamicsymbols("x")
+    theta = [me.dynamicsymbols(f"theta_{i}") for i in range(1, n + 1)]
+    m = [sm.Symbol(f"m_{i}") for i in range(1, n + 1)]
+    l = [sm.Symbol(f"l_{i}") for i in range(1, n + 1)]
+    g = sm.Symbol("g")
+
+    N = me.ReferenceFrame("N")
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    base_point = O.locatenew("P0", x * N.x)
+    base_point.set_vel(N, x.diff(t) * N.x)
+    bodies = []
+    if base == "cart":
+        m_c, F = sm.symbols("m_c F")
+        cart = me.Particle("cart", base_point, m_c)
+        cart.potential_energy = 0
+        bodies.append(cart)
+        forces = [(base_point, F * N.x)]
+    else:
+        m_w, Theta_w, r, T = sm.symbols("m_w Theta_w r T")
+        W = N.orientnew("W", "Axis", (-x / r, N.z))
+        wheel = me.RigidBody("wheel", base_point, W, m_w, (me.inertia(W, 0, 0, Theta_w), base_point))
+        wheel.potential_energy = 0
+        bodies.append(wheel)
+        forces = [(W, T * N.z)]
+    joint = base_point
+    for i in range(n):
+        A = N.orientnew(f"A_{i + 1}", "Axis", (theta[i], N.z))
+        A.set_ang_vel(N, theta[i].diff(t) * N.z)
+        centre = joint.locatenew(f"G_{i + 1}", l[i] / 2 * A.y)
+        centre.set_vel(N, centre.pos_from(O).dt(N))
+        rod = me.RigidBody(
+            f"link_{i + 1}", centre, A, m[i], (me.inertia(A, 0, 0, m[i] * l[i] ** 2 / 12), centre)
+        )
+        rod.potential_energy = m[i] * g * centre.pos_from(O).dot(N.y)
+        bodies.append(rod)
+        joint = joint.locatenew(f"P_{i + 1}", l[i] * A.y)
+    L = me.Lagrangian(N, *bodies)
+    lm = me.LagrangesMethod(L, [x] + theta, forcelist=forces, frame=N)
+    lm.form_lagranges_equations()
+    return lm.mass_matrix, lm.forcing, [x] + theta
+
+
+def op_count(M, F, q):
+    import sympy as sm
+    import sympy.physics.mechanics as me
+
+    t = me.dynamicsymbols._t
+    plain = {}
+    for qi in q:
+        name = qi.func.__name__
+        plain[qi.diff(t, 2)] = sm.Symbol(f"ddot_{name}")
+        plain[qi.diff(t)] = sm.Symbol(f"dot_{name}")
+    for qi in q:
+        plain[qi] = sm.Symbol(qi.func.__name__)
+    n = M.shape[0]
+    exprs = [me.msubs(M[i, j], plain) for i in range(n) for j in range(i, n)]
+    exprs += [me.msubs(F[i], plain) for i in range(n)]
+    replacements, reduced = sm.cse(exprs)
+    ops = sum(sm.count_ops(e) for _, e in replacements) + sum(sm.count_ops(e) for e in reduced)
+    return int(ops), len(replacements)
+
+
+def main():
+    links = int(sys.argv[1])
+    base = sys.argv[2] if len(sys.argv) > 2 else "cart"
+    import sympy
+    import sympy.physics.mechanics  # noqa: F401 (imported before the clock starts)
+
+    start = time.perf_counter()
+    M, F, q = chain(links, base)
+    derive_s = time.perf_counter() - start
+    print(json.dumps({"links": links, "base": base, "derive_s": derive_s, "sympy": sympy.__version__}), flush=True)
+    start = time.perf_counter()
+    ops, subexpressions = op_count(M, F, q)
+    cse_s = time.perf_counter() - start
+    print(json.dumps({"links": links, "base": base, "cse_ops": ops, "cse_subexpressions": subexpressions, "cse_s": cse_s}), flush=True)
+
+
+if __name__ == "__main__":
+    main()
