@@ -9,6 +9,14 @@ use libfuzzer_sys::fuzz_target;
 /// The largest [`eom_fuzz::expansion_estimate`] whose canonical form is computed.
 const BUDGET: u64 = 256;
 
+/// The largest [`eom_fuzz::tree_size`] printed and differentiated: a tree this size prints
+/// in milliseconds; derivatives of larger ones (nested `dot` of symbolic powers) are
+/// exponentially large answers, not faults.
+const TREE_BUDGET: u64 = 20_000;
+
+/// The longest number (as text) derived and put in canonical form.
+const MAX_DIGITS: usize = 40;
+
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
     // Products of huge numbers (see `eom_fuzz::literal_magnitude`) are left out.
@@ -24,6 +32,9 @@ fuzz_target!(|data: &[u8]| {
     ex.parameter("l");
     ex.input("u");
     let Ok(e) = ex.parse_declaring(text) else { return };
+    if eom_fuzz::tree_size(&ex, e) > TREE_BUDGET {
+        return;
+    }
 
     let printed = ex.to_text(e);
     let _ = ex.to_latex(e);
@@ -32,6 +43,11 @@ fuzz_target!(|data: &[u8]| {
             assert!(back == e, "{text:?} printed as {printed:?}, which parses to another node")
         }
         Err(err) => panic!("{text:?} printed as {printed:?}, which does not parse: {err}"),
+    }
+
+    // Numbers of more digits than any model writes (see `eom_fuzz::longest_number`).
+    if eom_fuzz::longest_number(&ex, e) > MAX_DIGITS {
+        return;
     }
 
     // The canonical form's known blow-ups (see `eom_fuzz`) are left out.
@@ -47,13 +63,18 @@ fuzz_target!(|data: &[u8]| {
         .collect();
     for &s in &symbols {
         let d = ex.diff(e, s);
+        if eom_fuzz::tree_size(&ex, d) > 8 * TREE_BUDGET {
+            continue;
+        }
         let _ = ex.to_text(d);
         if canonical && eom_fuzz::expansion_estimate(&ex, d) <= BUDGET {
             let _ = ex.canonical(d);
         }
     }
     let d = ex.dt(e);
-    let _ = ex.to_text(d);
+    if eom_fuzz::tree_size(&ex, d) <= 8 * TREE_BUDGET {
+        let _ = ex.to_text(d);
+    }
     let _ = ex.eval(e, &|_| Some(0.75));
     let _ = ex.eval(c, &|_| Some(0.0));
 });

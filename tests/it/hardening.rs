@@ -413,3 +413,42 @@ fn a_product_of_huge_literals_is_bounded() {
         let _ = ex.to_text(e);
     });
 }
+
+#[test]
+fn a_product_of_two_long_sums_stays_a_product() {
+    // 150 × 150 products of terms are above the canonical form's bound of 10 000: the
+    // product stays a product of the two sums (in form), with the same value.
+    let mut ex = Exprs::new();
+    let a: Vec<String> = (0..150).map(|i| format!("a{i}")).collect();
+    let b: Vec<String> = (0..150).map(|i| format!("b{i}")).collect();
+    let text = format!("({})*({})", a.join(" + "), b.join(" + "));
+    let e = ex.parse_declaring(&text).unwrap();
+    let c = bounded("150 × 150 terms", Duration::from_secs(5), || ex.canonical(e));
+    match ex.node(c) {
+        Node::Mul(fs) => assert_eq!(fs.len(), 2, "{}", ex.to_text(c)),
+        _ => panic!("expanded: {} nodes", ex.dag_size(&[c])),
+    }
+    let at = |s: eom_sym::Symbol| Some(ex.symbol_name(s)[1..].parse::<f64>().unwrap() * 1e-3);
+    let (x, y) = (ex.eval(e, &at).unwrap(), ex.eval(c, &at).unwrap());
+    assert!((x - y).abs() <= 1e-12 * x.abs(), "{x} vs {y}");
+    // Below the bound it is multiplied out as before.
+    let small = ex.parse_declaring("(a1 + a2 + a3)*(b1 + b2)").unwrap();
+    let s = ex.canonical(small);
+    assert_eq!(ex.to_text(s), "a1*b1 + a1*b2 + a2*b1 + a2*b2 + a3*b1 + a3*b2");
+}
+
+#[test]
+fn nested_time_derivatives_of_symbolic_powers_stay_bounded() {
+    // What the parse fuzzer met (README, Hardening): each `dot` of a product of symbolic
+    // powers doubles its tree. Six derivatives of `(x + phi)^(x*phi)` have a canonical form
+    // of some thousands of terms, reached in bounded time.
+    let mut ex = store();
+    ex.coordinate("phi");
+    let e = ex.parse("ddot(ddot(ddot((x + phi)^(x*phi))))").unwrap();
+    let c = bounded("canonical of six derivatives", Duration::from_secs(20), || ex.canonical(e));
+    let terms = match ex.node(c) {
+        Node::Add(ts) => ts.len(),
+        _ => 1,
+    };
+    assert!((1_000..20_000).contains(&terms), "{terms} terms");
+}

@@ -6,6 +6,8 @@
 //!   runs in `cargo test`, see `crates/eom-models/tests/fresh.rs`).
 //! - `cargo xtask bench` prints how eom scales on n-link chains (`bench.rs`).
 //! - `cargo xtask bench-sympy` puts SymPy's `LagrangesMethod` next to it (`sympy.rs`).
+//! - `cargo xtask bench-scipy` times the paper's step response by eom and by SciPy's
+//!   `solve_ivp` side by side (`scipy.rs`).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -13,6 +15,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 
 mod bench;
+mod scipy;
 mod sympy;
 
 fn main() -> ExitCode {
@@ -21,12 +24,14 @@ fn main() -> ExitCode {
         Some("codegen") => codegen(args.iter().any(|a| a == "--check")),
         Some("bench") => bench::run(&root(), &args[1..]),
         Some("bench-sympy") => sympy::run(&root(), &args[1..]),
+        Some("bench-scipy") => scipy::run(&root()),
         _ => {
             eprintln!("usage: cargo xtask codegen [--check]");
             eprintln!("       cargo xtask bench [--base cart|wheel] [--sizes 1,2,4] [--budget S]");
             eprintln!(
                 "       cargo xtask bench-sympy [--base cart|wheel] [--sizes 1,2,4] [--timeout S]"
             );
+            eprintln!("       cargo xtask bench-scipy");
             return ExitCode::from(2);
         }
     };

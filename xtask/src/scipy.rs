@@ -1,48 +1,48 @@
 //! `cargo xtask bench-scipy`: the 2 s step response of wheel_rod (T = 1 N m from rest) by
-//! eom's generated code with its Dormand–Prince 5(4), and by SciPy's `solve_ivp` (RK45, the
-//! same method) on a SymPy-lambdified eq. (15), measured in the same run, with the ratio.
+//! eom's generated code with its Dormand–Prince 5(4) (`eom-bench step`, release build), and
+//! by SciPy's `solve_ivp` (RK45, the same method) on a SymPy-lambdified eq. (15)
+//! (`xtask/scipy_step.py`), measured in the same run, with the ratio.
 
+use std::path::Path;
 use std::process::Command;
-use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use eom_models::wheel_rod::WheelRod;
-use eom_sim::{Constant, Dopri5};
 
-/// Seconds per solve, the best of five batches.
-fn eom_seconds(rtol: f64) -> Result<f64> {
-    let model = WheelRod::default();
-    let input = Constant(vec![1.0]);
-    let solver = Dopri5::new().with_rtol(rtol).with_atol(rtol * 1e-2);
-    let reps = 200;
-    let mut best = f64::INFINITY;
-    for _ in 0..5 {
-        let start = Instant::now();
-        for _ in 0..reps {
-            std::hint::black_box(solver.solve(
-                &model,
-                &input,
-                0.0,
-                2.0,
-                std::hint::black_box(&[0.0; 4]),
-            )?);
-        }
-        best = best.min(start.elapsed().as_secs_f64() / reps as f64);
-    }
-    Ok(best)
-}
+use crate::bench::{build_bench, machine};
 
-pub fn run(root: &std::path::Path) -> Result<()> {
-    let script = root.join("xtask/scipy_step.py");
-    let out = Command::new("python3").arg(&script).output().context("running python3")?;
-    if out.status.code() == Some(3) || !out.status.success() {
-        let err = String::from_utf8_lossy(&out.stderr);
-        bail!(
-            "SciPy is needed for this comparison ({}): install it with `pip install scipy sympy numpy`",
-            err.trim()
-        );
+/// Seconds per solve by eom at `rtol`, from `eom-bench step`.
+fn eom_seconds(bin: &Path, rtol: f64) -> Result<f64> {
+    let out = Command::new(bin)
+        .args(["step", &rtol.to_string()])
+        .output()
+        .with_context(|| format!("running {}", bin.display()))?;
+    if !out.status.success() {
+        bail!("eom-bench step {rtol}: {}", String::from_utf8_lossy(&out.stderr).trim());
     }
     let text = String::from_utf8_lossy(&out.stdout);
+    text.trim().parse().with_context(|| format!("eom-bench step printed `{text}`"))
+}
+
+pub fn run(root: &Path) -> Result<()> {
+    let bin = build_bench(root)?;
+    let header = machine();
+    let script = root.join("xtask/scipy_step.py");
+    let out = Command::new("python3")
+        .arg(&script)
+        .output()
+        .context("running python3 (install Python 3, then `pip install scipy sympy numpy`)")?;
+    if !out.status.success() {
+        let err = String::from_utf8_lossy(&out.stderr);
+        let what = err.lines().last().unwrap_or("failed").trim();
+        if out.status.code() == Some(3) {
+            bail!(
+                "SciPy, SymPy and NumPy are needed ({what}): install them with `pip install scipy sympy numpy`"
+            );
+        }
+        bail!("xtask/scipy_step.py failed: {what}");
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    println!("`cargo xtask bench-scipy` — {header}.\n");
     println!(
         "| rtol | eom (generated, DOPRI5) | SciPy solve_ivp (RK45, lambdified) | SciPy / eom |"
     );
@@ -51,7 +51,7 @@ pub fn run(root: &std::path::Path) -> Result<()> {
         let mut parts = line.split_whitespace();
         let (Some(rtol), Some(secs)) = (parts.next(), parts.next()) else { continue };
         let (rtol, scipy): (f64, f64) = (rtol.parse()?, secs.parse()?);
-        let ours = eom_seconds(rtol)?;
+        let ours = eom_seconds(&bin, rtol)?;
         println!(
             "| {rtol:e} | {:.1} µs | {:.3} ms | {:.0}× |",
             ours * 1e6,

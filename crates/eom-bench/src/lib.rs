@@ -245,3 +245,28 @@ pub fn to_json(m: &Measurement) -> serde_json::Value {
         "peak_kib": m.peak_kib,
     })
 }
+
+/// Seconds per solve of the paper's 2 s step response of wheel_rod (T = 1 N m from rest)
+/// by the checked-in generated code (`eom_models::wheel_rod`) and DOPRI5 at `rtol`
+/// (`atol = rtol/100`): the best of five batches of 200 solves.
+pub fn step_response_seconds(rtol: f64) -> Result<f64> {
+    let model = eom_models::wheel_rod::WheelRod::default();
+    let input = eom_sim::Constant(vec![1.0]);
+    let solver = eom_sim::Dopri5::new().with_rtol(rtol).with_atol(rtol * 1e-2);
+    let reps = 200;
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let start = Instant::now();
+        for _ in 0..reps {
+            std::hint::black_box(solver.solve(
+                &model,
+                &input,
+                0.0,
+                2.0,
+                std::hint::black_box(&[0.0; 4]),
+            )?);
+        }
+        best = best.min(start.elapsed().as_secs_f64() / reps as f64);
+    }
+    Ok(best)
+}

@@ -4,7 +4,12 @@
 //! ```text
 //! eom-bench one LINKS [cart|wheel] [--budget SECONDS] [--jacobians]   # one JSON line
 //! eom-bench model LINKS [cart|wheel]                                   # the model file
+//! eom-bench step RTOL                                                  # seconds per solve
 //! ```
+//!
+//! `step` is the paper's 2 s step response of wheel_rod (T = 1 N m from rest) by the
+//! checked-in generated code and DOPRI5 at `rtol` (`atol = rtol/100`), the best of five
+//! batches: what `cargo xtask bench-scipy` puts next to SciPy's `solve_ivp`.
 
 use std::process::ExitCode;
 use std::time::Duration;
@@ -24,6 +29,11 @@ fn main() -> ExitCode {
 
 fn run() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("step") {
+        let rtol: f64 = args.get(1).context("usage: eom-bench step RTOL")?.parse()?;
+        println!("{:e}", eom_bench::step_response_seconds(rtol)?);
+        return Ok(());
+    }
     let links: usize = args
         .get(1)
         .context("usage: eom-bench one|model LINKS [cart|wheel] [--budget S] [--jacobians]")?

@@ -10,6 +10,12 @@
 //! convention of `cart_pole.toml`): link `i` runs from the end of link `i − 1` (the base's
 //! centre for `i = 1`) along `[−sin θᵢ, cos θᵢ]`.
 //!
+//! Every link is pinned to the one below it (the first to the base) by a revolute joint
+//! `pin_i`, and the base touches the ground through a contact (`track`, sliding, for the
+//! cart; `ground`, rolling, for the wheel), so that Newton–Euler (`eom derive --method
+//! newton`) derives the same chain from free bodies. [`chain_with`] builds chains whose
+//! links have inertias of their own (`Theta_i`) instead of the uniform rod's.
+//!
 //! ```
 //! use eom_mech::chain::{Base, chain};
 //!
@@ -22,7 +28,7 @@
 
 use eom_sym::Rational;
 
-use crate::{Body, Load, LoadKind, MechError, System};
+use crate::{Body, Contact, ContactKind, Joint, Load, LoadKind, MechError, System};
 
 /// What the chain stands on.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -85,11 +91,38 @@ pub fn title(links: usize, base: Base) -> String {
     format!("{links}-link pendulum of uniform {rods} on {what}")
 }
 
-/// The `n`-link chain on `base` as a [`System`], with the same names, order and
-/// expressions as the model file `eom model chain --links n --base …` prints.
+/// One link of a chain: its mass and length, and its moment of inertia about its centre.
+#[derive(Clone, Copy, PartialEq, Debug)]
+pub struct Link {
+    /// Mass, kg (the value of the parameter `m_i`).
+    pub mass: f64,
+    /// Length, m (the value of `l_i`).
+    pub length: f64,
+    /// Moment of inertia about the centre, kg m²: `None` for a uniform rod (the expression
+    /// `m_i l_i^2/12`), `Some(value)` for a parameter `Theta_i` of its own.
+    pub inertia: Option<f64>,
+}
+
+impl Default for Link {
+    /// A uniform rod with the benchmark's values ([`values`]).
+    fn default() -> Link {
+        Link { mass: values::LINK_MASS, length: values::LINK_LENGTH, inertia: None }
+    }
+}
+
+/// The `n`-link chain of uniform rods on `base` as a [`System`], with the same names,
+/// order and expressions as the model file `eom model chain --links n --base …` prints.
 ///
 /// Fails for `links == 0`.
 pub fn chain(links: usize, base: Base) -> Result<System, MechError> {
+    chain_with(base, &vec![Link::default(); links])
+}
+
+/// The chain of `links` on `base`: link `i` as `links[i - 1]` says.
+///
+/// Fails for an empty `links`.
+pub fn chain_with(base: Base, links_spec: &[Link]) -> Result<System, MechError> {
+    let links = links_spec.len();
     if links == 0 {
         return Err(MechError::NoCoordinates);
     }
@@ -119,19 +152,30 @@ pub fn chain(links: usize, base: Base) -> Result<System, MechError> {
     };
     let mut m = Vec::with_capacity(links);
     let mut l = Vec::with_capacity(links);
-    for i in 1..=links {
+    let mut own_inertia = Vec::with_capacity(links);
+    for (k, link) in links_spec.iter().enumerate() {
+        let i = k + 1;
         m.push(sys.add_parameter(
             &format!("m_{i}"),
-            values::LINK_MASS,
+            link.mass,
             "kg",
             &format!("Mass of link {i}"),
         )?);
         l.push(sys.add_parameter(
             &format!("l_{i}"),
-            values::LINK_LENGTH,
+            link.length,
             "m",
             &format!("Length of link {i}"),
         )?);
+        own_inertia.push(match link.inertia {
+            Some(value) => Some(sys.add_parameter(
+                &format!("Theta_{i}"),
+                value,
+                "kg m^2",
+                &format!("Moment of inertia of link {i} about its centre"),
+            )?),
+            None => None,
+        });
     }
     let g = sys.add_parameter("g", values::GRAVITY, "m/s^2", "Gravitational acceleration")?;
 
@@ -167,7 +211,15 @@ pub fn chain(links: usize, base: Base) -> Result<System, MechError> {
             sys.loads.push(Load {
                 name: "drive".into(),
                 description: "Horizontal force on the cart".into(),
-                kind: LoadKind::Force { force: [input, zero], point: [x, zero], on: None },
+                kind: LoadKind::Force {
+                    force: [input, zero],
+                    point: [x, zero],
+                    on: Some("cart".into()),
+                },
+            });
+            sys.contacts.push(Contact {
+                description: "Frictionless horizontal track".into(),
+                ..Contact::new("track", ContactKind::Sliding, "cart", [x, zero])
             });
         }
         Base::Wheel => {
@@ -192,6 +244,11 @@ pub fn chain(links: usize, base: Base) -> Result<System, MechError> {
                 description: "Driving torque on the wheel".into(),
                 kind: LoadKind::Torque { on: "wheel".into(), torque: input, reaction: None },
             });
+            let below = ex.neg(r);
+            sys.contacts.push(Contact {
+                description: "Rolling contact of the wheel with the flat ground".into(),
+                ..Contact::new("ground", ContactKind::Rolling, "wheel", [x, below])
+            });
         }
     }
 
@@ -204,8 +261,29 @@ pub fn chain(links: usize, base: Base) -> Result<System, MechError> {
         let half_l = ex.div(l[i], two);
         let (hs, hc) = (ex.mul2(half_l, s), ex.mul2(half_l, c));
         let position = [ex.sub(jx, hs), ex.add2(jy, hc)];
-        let l2 = ex.powi(l[i], 2);
-        let inertia = ex.mul(&[m[i], l2, twelfth]);
+        let inertia = match own_inertia[i] {
+            Some(theta) => theta,
+            None => {
+                let l2 = ex.powi(l[i], 2);
+                ex.mul(&[m[i], l2, twelfth])
+            }
+        };
+        let below = match i {
+            0 => base.name().to_string(),
+            _ => format!("link_{i}"),
+        };
+        sys.joints.push(Joint {
+            description: match i {
+                0 => format!("Pin of link 1 on the {}", base.name()),
+                _ => format!("Pin of link {} on link {i}", i + 1),
+            },
+            ..Joint::revolute(
+                &format!("pin_{}", i + 1),
+                Some(&below),
+                Some(&format!("link_{}", i + 1)),
+                [jx, jy],
+            )
+        });
         sys.bodies.push(Body {
             name: format!("link_{}", i + 1),
             mass: m[i],

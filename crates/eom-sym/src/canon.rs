@@ -16,6 +16,13 @@ const MAX_EXPAND_POWER: i64 = 16;
 /// Multiple angles `sin(k x)` are expanded up to this `k`; larger ones stay atoms.
 const MAX_MULTIPLE: i64 = 32;
 
+/// A product of sums is multiplied out when that makes at most this many products of
+/// terms; a larger one stays a product (of sums in form). The equations of a 64-link chain
+/// never come near it; nested time derivatives of symbolic powers, which double in size
+/// with each `dot`, would otherwise expand for minutes. Above it the form is no longer
+/// unique, and [`Exprs::equivalent`] falls back to evaluation.
+const MAX_PRODUCT_TERMS: usize = 10_000;
+
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum Mode {
     /// Distribute products over sums only.
@@ -123,6 +130,9 @@ impl Exprs {
         if ta.len() == 1 && tb.len() == 1 {
             return self.monomial_product(a, b, mode);
         }
+        if ta.len().saturating_mul(tb.len()) > MAX_PRODUCT_TERMS {
+            return self.mul2(a, b);
+        }
         let mut out = Vec::with_capacity(ta.len() * tb.len());
         for &x in &ta {
             for &y in &tb {
@@ -146,12 +156,35 @@ impl Exprs {
         if !factors.iter().any(|&f| self.is_expandable_sum(f)) {
             return self.reduce(m, mode);
         }
+        // Sums kept as factors because their product is too large stay so (expanding them
+        // here again would only meet the same bound).
+        let size = factors
+            .iter()
+            .filter(|&&f| self.is_expandable_sum(f))
+            .map(|&f| self.expanded_terms(f))
+            .fold(1usize, usize::saturating_mul);
+        if size > MAX_PRODUCT_TERMS {
+            return self.reduce(m, mode);
+        }
         let mut acc = self.one();
         for f in factors {
             let f = if self.is_expandable_sum(f) { self.canon_rec(f, mode) } else { f };
             acc = self.expand_product(acc, f, mode);
         }
         acc
+    }
+
+    /// How many terms a factor that [`Exprs::is_expandable_sum`] accepts has multiplied out,
+    /// at most: `k` for a sum of `k` terms, `k^n` for its `n`-th power.
+    fn expanded_terms(&self, f: Id) -> usize {
+        match *self.node(f) {
+            Node::Add(ref ts) => ts.len(),
+            Node::Pow(b, k) => {
+                let n = self.as_num(k).and_then(|k| k.to_i64()).unwrap_or(1).max(1);
+                self.terms(b).len().saturating_pow(u32::try_from(n).unwrap_or(u32::MAX))
+            }
+            _ => 1,
+        }
     }
 
     /// Whether a factor is a sum, or a power of one that [`Exprs::expand`] multiplies out.

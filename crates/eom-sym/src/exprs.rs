@@ -624,6 +624,18 @@ impl Exprs {
         if reordered && out.len() > 1 {
             // Powers that folded may have changed the order of bases; keep it canonical.
             out.sort_by(|&a, &b| self.cmp_factor(a, b));
+            // A power of a product that split into factors, `(a*b)^-1 = a^-1*b^-1`, can
+            // meet a factor of the same base (`a * (a*b)^-1`): collect those once more.
+            // The second pass splits nothing again (no base is a product now), so it ends.
+            let shared =
+                out.windows(2).any(|w| self.split_power(w[0]).0 == self.split_power(w[1]).0);
+            if shared {
+                let mut all = out;
+                if let Some(c) = coef.filter(|c| !c.is_one()) {
+                    all.push(self.num(c));
+                }
+                return self.mul(&all);
+            }
         }
         let Some(coef) = coef else {
             return match out.len() {
@@ -988,6 +1000,31 @@ mod merge_tests {
                 let expected = ex.mul(&[p, q]);
                 assert_eq!(ex.mul2(p, q), expected, "{} * {}", ex.to_text(p), ex.to_text(q));
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod split_power_tests {
+    use crate::Exprs;
+
+    /// A power of a product that splits into factors meets the factors already there:
+    /// `a * (a*b)^-1` is `1/b`, not `a*a^-1*b^-1` (a review of `factor` found it).
+    #[test]
+    fn split_powers_merge_with_their_bases() {
+        let mut ex = Exprs::new();
+        for name in ["a", "b", "g", "l_1", "l_2"] {
+            ex.parameter(name);
+        }
+        for (text, expected) in [
+            ("a * (a*b)^-1", "1/b"),
+            // A fractional power of a product stays whole (it splits only for positive bases).
+            ("a^2 * (a*b)^(-1/2) * b", "a^2*b/sqrt(a*b)"),
+            ("sqrt(l_1*l_2)*(sqrt(l_1*l_2)/l_1 + l_1*g/sqrt(l_1*l_2))", "g*l_1 + l_2"),
+        ] {
+            let e = ex.parse(text).unwrap();
+            let c = ex.canonical(e);
+            assert_eq!(ex.to_text(c), expected, "{text}");
         }
     }
 }

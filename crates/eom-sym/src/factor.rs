@@ -10,9 +10,9 @@
 //!    parameters), and terms are grouped by state part: `Σ_s s · P_s(params)`.
 //! 2. Each parameter polynomial `P_s` is written `c_s g_s R_s`: its leading coefficient,
 //!    the monomial common to all its terms, and the rest, a sum whose first coefficient is 1
-//!    (or 1). Sums `R` shared by several state parts are factored out:
-//!    `Σ_R R · (Σ_s c_s g_s s)`, and the same `R` recurs across the entries of a matrix,
-//!    where it is one node, so code generation computes it once.
+//!    (one with a constant term is kept whole). Sums `R` shared by several state parts are
+//!    factored out: `Σ_R R · (Σ_s c_s g_s s)`, and the same `R` recurs across the entries
+//!    of a matrix, where it is one node, so code generation computes it once.
 //! 3. What is left is factored greedily in Horner's way: the factor common to the most
 //!    terms goes outside the parentheses, recursively.
 //!
@@ -173,7 +173,11 @@ impl Exprs {
     }
 
     /// A canonical monomial divided by `c·Π bᵏ`, where each `bᵏ` divides it: its factors
-    /// in order, the powers lowered, the coefficient divided.
+    /// in order, the powers lowered, the coefficient divided. Each `bᵏ` lowers one factor,
+    /// the first of base `b` whose exponent has the sign of `k` (the one [`Exprs::content`]
+    /// and [`Exprs::horner`] looked at): a product with a base twice, as `mul` once left
+    /// `a*b/a` in the canonical form of `sqrt(a*b)*(sqrt(a*b)/a + c)`, would otherwise be
+    /// divided twice.
     fn divide(&mut self, t: Id, c: &Rational, powers: &[(Id, Rational)]) -> Id {
         let factors: Vec<Id> = match self.node(t) {
             Node::Mul(fs) => fs.to_vec(),
@@ -182,6 +186,7 @@ impl Exprs {
         let inv = c.recip().expect("a term's coefficient is not zero");
         let mut coef = inv;
         let mut out = Vec::with_capacity(factors.len());
+        let mut pending = vec![true; powers.len()];
         for f in factors {
             if let Some(r) = self.as_num(f) {
                 coef = &coef * r;
@@ -193,10 +198,14 @@ impl Exprs {
                 }
                 _ => (f, Rational::one()),
             };
-            match powers.iter().find(|(p, _)| *p == b) {
+            let lowered = powers.iter().enumerate().position(|(i, (p, kg))| {
+                pending[i] && *p == b && kg.is_negative() == k.is_negative()
+            });
+            match lowered {
                 None => out.push(f),
-                Some((_, kg)) => {
-                    let left = &k - kg;
+                Some(i) => {
+                    pending[i] = false;
+                    let left = &k - &powers[i].1;
                     if !left.is_zero() {
                         let left = self.num(left);
                         out.push(self.pow(b, left));
@@ -248,12 +257,17 @@ impl Exprs {
         if terms.len() < MIN_TERMS {
             return self.add(&terms);
         }
-        // How many terms each factor divides (a power counts as its base, once).
+        // How many terms each factor divides (a power counts as its base, once). A base
+        // divides a term only to an exponent of at least 1: `sqrt(a)` taken outside as
+        // `a*(1/sqrt(a) + …)` costs operations and divides by zero where `a` is 0. A number
+        // is never taken outside: dividing by it only changes a coefficient, so a power of
+        // it, as in `sqrt(2)`, would divide the same terms again without end.
+        let one = Rational::one();
         let mut count: HashMap<Id, usize> = HashMap::new();
         let mut first_seen: Vec<Id> = Vec::new();
         for &t in &terms {
             for (b, k) in self.powers(t) {
-                if k.is_negative() {
+                if k < one || self.as_num(b).is_some() {
                     continue;
                 }
                 let c = count.entry(b).or_insert_with(|| {
@@ -271,12 +285,13 @@ impl Exprs {
         let Some(atom) = best else {
             return self.add(&terms);
         };
-        let m1 = self.int(-1);
-        let inv = self.pow(atom, m1);
+        // Each term is divided by lowering the power of the atom in it, not by multiplying
+        // with `atom^-1`: that is `exp(-a)` for `exp(a)` and `1/(x*y)` for `sqrt(x*y)`,
+        // which the product keeps beside the atom instead of cancelling it.
         let (mut with, mut without) = (Vec::new(), Vec::new());
         for t in terms {
-            if self.powers(t).iter().any(|(b, k)| *b == atom && !k.is_negative()) {
-                with.push(self.mul2(t, inv));
+            if self.powers(t).iter().any(|(b, k)| *b == atom && *k >= one) {
+                with.push(self.divide(t, &one, &[(atom, one.clone())]));
             } else {
                 without.push(t);
             }
@@ -347,5 +362,18 @@ mod tests {
         ex.coordinate("phi");
         let e = ex.parse("-l*m*sin(phi)*dot(phi)^2").unwrap();
         assert_eq!(ex.factor(e), e);
+    }
+
+    /// The canonical form below once held `l_1*l_2/l_1` (`mul` now merges it to `l_2`);
+    /// taking the content out keeps the value either way.
+    #[test]
+    fn a_base_twice_in_a_product_is_divided_once() {
+        let mut ex = Exprs::new();
+        declare(&mut ex);
+        let e = ex.parse("sqrt(l_1*l_2)*(sqrt(l_1*l_2)/l_1 + l_1*g/sqrt(l_1*l_2))").unwrap();
+        let p = ex.canonical(e);
+        let (g, r) = ex.content(p);
+        let back = ex.mul2(g, r);
+        assert!((value_at(&ex, p) - value_at(&ex, back)).abs() < 1e-12, "{}", ex.to_text(back));
     }
 }
