@@ -74,25 +74,12 @@ fn estimate(ex: &Exprs, e: Id, memo: &mut HashMap<Id, u64>) -> u64 {
     v
 }
 
-/// The number of nodes of `e` written out as a tree (saturating): what printing it as text
-/// costs. The store shares every common subexpression, so a time derivative of a product
-/// of symbolic powers doubles the tree with each `dot` while the store grows by a few
-/// nodes; eight nested derivatives of `(x + phi)^(x*phi)` print as 11 MB. That is the size
+/// The number of nodes of `e` written out as a tree ([`Exprs::tree_size`]): a time
+/// derivative of a product of symbolic powers doubles the tree with each `dot` while the
+/// store grows by a few nodes, so the text of an answer can be megabytes. That is the size
 /// of the answer, not a fault, so the parse target skips printing and deriving such trees.
 pub fn tree_size(ex: &Exprs, e: Id) -> u64 {
-    // Children before parents: `reachable` lists ids in increasing order.
-    let mut size: HashMap<Id, u64> = HashMap::new();
-    for id in ex.reachable(&[e]) {
-        let children = |ids: &[Id]| ids.iter().fold(1u64, |a, c| a.saturating_add(size[c]));
-        let s = match ex.node(id) {
-            Node::Num(_) | Node::Sym(_) => 1,
-            Node::Add(xs) | Node::Mul(xs) => children(xs),
-            Node::Pow(b, k) => children(&[*b, *k]),
-            Node::Call(_, a) => children(&[*a]),
-        };
-        size.insert(id, s);
-    }
-    size[&e]
+    ex.tree_size(e)
 }
 
 /// The length of the longest number in `e` as text. Exact rationals of hundreds of digits

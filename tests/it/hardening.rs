@@ -452,3 +452,43 @@ fn nested_time_derivatives_of_symbolic_powers_stay_bounded() {
     };
     assert!((1_000..20_000).contains(&terms), "{terms} terms");
 }
+
+/// The parse fuzzer's passes (parse, print, derivatives by every symbol, `dt`) on one
+/// input, bounded in time: an error or a result, whichever it is.
+fn parse_passes_are_bounded(text: &str) {
+    bounded(text, Duration::from_secs(20), || {
+        let mut ex = store();
+        ex.coordinate("phi");
+        let Ok(e) = ex.parse_declaring(text) else { return };
+        let symbols: Vec<_> = ex.names().map(str::to_string).collect();
+        for name in symbols {
+            let s = ex.lookup(&name).unwrap();
+            let d = ex.diff(e, s);
+            assert!(ex.dag_size(&[d]) < 1_000_000, "d/d{name}");
+        }
+        let d = ex.dt(e);
+        assert!(ex.dag_size(&[d]) < 1_000_000);
+    });
+}
+
+#[test]
+fn nested_derivatives_of_a_large_expression_are_refused() {
+    // The parse fuzzer's timeout: `dot()` of an expression of thousands of nodes, built by
+    // the nested `ddot`s inside it (was 4 s in a release build, 6 GB to print).
+    let text = r#"ue*l^1*dot(ph2*do*ddot(h3*dot(phi)^2/14^g70^0^g72^F^y0gm2145^m^g5^m^g^l_927rm^g0^dot(g6rmg72^0^g7rm^g74^g71^0^g1g71^0^g1X0^g72^F^y0gm^m^g5^m^g^l_92^g72^0^g7rmX0^g72^F^y0gm214^g71^0^g72^F^y0gmz2145^m^g5^m^g^l_92^g72^0^g7rm^g0^g7rm^g41^0^g72^F514777777^g71^0^g72^Cg72^F^y0gm2145^m^d5^m^g^l_927rm^g0^dot(g6rm^g71^0^g72^F51^g72^0^gm*g*pphih2*eg5_*ddot(h2*                                                    dot(phi)^1/m*gNmxi)^3/hih*i_0)^2/hi51^g72^                dot(phi)^1/m*gNmxi)^3/hih*i_0)^2/hi)"#;
+    let mut ex = store();
+    ex.coordinate("phi");
+    let err = ex.parse_declaring(text).unwrap_err();
+    assert!(err.to_string().contains("distinct nodes is above the limit of 2000"), "{err}");
+    parse_passes_are_bounded(text);
+}
+
+#[test]
+fn a_huge_literal_exponent_under_nested_derivatives_is_bounded() {
+    // The parse fuzzer's timeout: a 70-digit exponent under `dot`/`ddot`, whose exact
+    // exponents grow to thousands of digits through the derivatives (0.4 s in a release
+    // build; output of megabytes of digits, not a fault).
+    parse_passes_are_bounded(
+        r#"ue*l^1*doe*l^1*dot(ph2*do*ddot(h2*dot(phi)^3/14^g70^g72^gm2^m^g^l_927rm^g0^(h2*dot(phi)^1/m*gNmxi)^5555555555555500000000000000000000000000000000000017718161733992724706/hih*i)^4/hi)"#,
+    );
+}

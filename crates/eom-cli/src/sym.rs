@@ -79,19 +79,19 @@ pub fn run(cmd: SymCommand) -> Result<()> {
                 return Ok(());
             };
             let d = ex.diff(e, v);
-            show(&mut ex, d, &opts);
+            show(&mut ex, d, &opts)?;
         }
         SymCommand::Dt { expr, opts } => {
             let mut ex = store(&opts)?;
             let e = parse(&mut ex, &expr)?;
             let d = ex.dt(e);
-            show(&mut ex, d, &opts);
+            show(&mut ex, d, &opts)?;
         }
         SymCommand::Canonical { expr, opts } => {
             let mut ex = store(&opts)?;
             let e = parse(&mut ex, &expr)?;
             let c = ex.canonical(e);
-            show(&mut ex, c, &opts);
+            show(&mut ex, c, &opts)?;
         }
         SymCommand::Equivalent { a, b, opts } => {
             let mut ex = store(&opts)?;
@@ -148,10 +148,22 @@ fn parse(ex: &mut Exprs, text: &str) -> Result<Id> {
     })
 }
 
-fn show(ex: &mut Exprs, e: Id, opts: &SymOpts) {
+/// The most nodes a result may have written out as a tree to be printed (a few megabytes
+/// of text); larger ones are shared subexpressions that text would repeat exponentially.
+const MAX_PRINTED_NODES: u64 = 1_000_000;
+
+fn show(ex: &mut Exprs, e: Id, opts: &SymOpts) -> Result<()> {
     let e = if opts.canonical { ex.canonical(e) } else { e };
+    let tree = ex.tree_size(e);
+    if tree > MAX_PRINTED_NODES {
+        bail!(
+            "the result is too large to print: {tree} nodes written out ({} distinct), above the limit of {MAX_PRINTED_NODES}",
+            ex.dag_size(&[e])
+        );
+    }
     match opts.format {
         Format::Text => println!("{}", ex.to_text(e)),
         Format::Latex => println!("{}", ex.to_latex(e)),
     }
+    Ok(())
 }

@@ -292,7 +292,8 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
         let _ = writeln!(out, "\n{}\n}}", matrix(&rows));
     }
 
-    // accelerations and rhs share the M, F block.
+    // The M, F block once, in `accelerations`; `rhs` calls it (inlined by the compiler, so
+    // the block is not written twice: at 64 links it is a megabyte of source).
     let mf: Vec<Id> = mm.iter().chain(&forms.forcing).copied().collect();
     {
         doc(
@@ -301,9 +302,10 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
         );
         let mut em = Emitter::new(&ex, leaves.clone(), &prefix);
         let block = mf_block_text(&mut em, &mf, n);
+        stats.rhs_ops = em.ops;
         let _ = writeln!(
             out,
-            "pub fn accelerations(&self, q: &[F; N], qd: &[F; N], u: &[F; NU]) -> [F; N] {{"
+            "#[inline]\npub fn accelerations(&self, q: &[F; N], qd: &[F; N], u: &[F; NU]) -> [F; N] {{"
         );
         out.push_str(&bindings(eq, &used(&ex, &mf), "q", Some("qd"), Some("u"), false));
         out.push_str(&block);
@@ -311,16 +313,12 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
     }
     {
         doc(&mut out, "The state-space right-hand side `ẋ = [q̇, q̈]` for the state `x = [q, q̇]`.");
-        let mut em = Emitter::new(&ex, leaves.clone(), &prefix);
-        let block = mf_block_text(&mut em, &mf, n);
-        stats.rhs_ops = em.ops;
         let _ = writeln!(out, "pub fn rhs(&self, x: &[F; NX], u: &[F; NU]) -> [F; NX] {{");
-        let mut need = used(&ex, &mf);
-        need.extend(eq.velocities.iter().copied());
-        out.push_str(&bindings(eq, &need, "x", None, Some("u"), true));
-        out.push_str(&block);
-        let _ = writeln!(out, "let eom_a = solve(&eom_m, &eom_f);");
-        let mut items: Vec<String> = coord_names.iter().map(|c| format!("dot_{c}")).collect();
+        let q: Vec<String> = (0..n).map(|i| format!("x[{i}]")).collect();
+        let qd: Vec<String> = (0..n).map(|i| format!("x[{}]", n + i)).collect();
+        let _ =
+            writeln!(out, "let eom_a = self.accelerations(&{}, &{}, u);", array(&q), array(&qd));
+        let mut items = qd;
         items.extend((0..n).map(|i| format!("eom_a[{i}]")));
         let _ = writeln!(out, "{}\n}}", array(&items));
     }

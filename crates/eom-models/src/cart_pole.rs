@@ -103,6 +103,7 @@ pub mod cart_pole {
             [[F::one()], [F::zero()]]
         }
         /// The accelerations `q̈`, solving `M q̈ = F` numerically (never a symbolic inverse).
+        #[inline]
         pub fn accelerations(&self, q: &[F; N], qd: &[F; N], u: &[F; NU]) -> [F; N] {
             let Params { m_c, m_p, l, Theta_p, g, .. } = self.params;
             let [_, phi] = *q;
@@ -116,15 +117,8 @@ pub mod cart_pole {
         }
         /// The state-space right-hand side `ẋ = [q̇, q̈]` for the state `x = [q, q̇]`.
         pub fn rhs(&self, x: &[F; NX], u: &[F; NU]) -> [F; NX] {
-            let Params { m_c, m_p, l, Theta_p, g, .. } = self.params;
-            let [_, phi, dot_x, dot_phi] = *x;
-            let [F] = *u;
-            let (t0, t1) = phi.sin_cos();
-            let t2 = -(l * m_p * t1);
-            let eom_m = [[m_c + m_p, t2], [t2, Theta_p + l * l * m_p]];
-            let eom_f = [F - l * m_p * t0 * dot_phi * dot_phi, g * l * m_p * t0];
-            let eom_a = solve(&eom_m, &eom_f);
-            [dot_x, dot_phi, eom_a[0], eom_a[1]]
+            let eom_a = self.accelerations(&[x[0], x[1]], &[x[2], x[3]], u);
+            [x[2], x[3], eom_a[0], eom_a[1]]
         }
         /// The kinetic energy `K`:
         ///

@@ -118,6 +118,7 @@ pub mod double_pendulum {
             [[], []]
         }
         /// The accelerations `q̈`, solving `M q̈ = F` numerically (never a symbolic inverse).
+        #[inline]
         pub fn accelerations(&self, q: &[F; N], qd: &[F; N], u: &[F; NU]) -> [F; N] {
             let Params { m_1, m_2, l_1, l_2, g, .. } = self.params;
             let [theta_1, theta_2] = *q;
@@ -145,29 +146,8 @@ pub mod double_pendulum {
         }
         /// The state-space right-hand side `ẋ = [q̇, q̈]` for the state `x = [q, q̇]`.
         pub fn rhs(&self, x: &[F; NX], u: &[F; NU]) -> [F; NX] {
-            let Params { m_1, m_2, l_1, l_2, g, .. } = self.params;
-            let [theta_1, theta_2, dot_theta_1, dot_theta_2] = *x;
-            let t0 = l_1 * l_1;
-            let (t1, t2) = theta_1.sin_cos();
-            let (t3, t4) = theta_2.sin_cos();
-            let t5 = dot_theta_1 * dot_theta_1;
-            let t6 = dot_theta_2 * dot_theta_2;
-            let t7 = k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t4
-                + k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t3;
-            let eom_m = [
-                [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t7],
-                [t7, k::<F>(0.3333333333333333) * l_2 * l_2 * m_2],
-            ];
-            let eom_f = [
-                -k::<F>(0.5) * g * l_1 * m_1 * t1 - g * l_1 * m_2 * t1
-                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t3 * t6
-                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t4 * t1 * t6,
-                -k::<F>(0.5) * g * l_2 * m_2 * t3
-                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t3 * t5
-                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t4 * t1 * t5,
-            ];
-            let eom_a = solve(&eom_m, &eom_f);
-            [dot_theta_1, dot_theta_2, eom_a[0], eom_a[1]]
+            let eom_a = self.accelerations(&[x[0], x[1]], &[x[2], x[3]], u);
+            [x[2], x[3], eom_a[0], eom_a[1]]
         }
         /// The kinetic energy `K`:
         ///

@@ -118,6 +118,7 @@ pub mod wheel_rod_couple {
             [[-(F::one() / r)], [F::zero()]]
         }
         /// The accelerations `q̈`, solving `M q̈ = F` numerically (never a symbolic inverse).
+        #[inline]
         pub fn accelerations(&self, q: &[F; N], qd: &[F; N], u: &[F; NU]) -> [F; N] {
             let Params { m_r, Theta_r, m_w, Theta_w, l, r, g, .. } = self.params;
             let [_, phi] = *q;
@@ -134,18 +135,8 @@ pub mod wheel_rod_couple {
         }
         /// The state-space right-hand side `ẋ = [q̇, q̈]` for the state `x = [q, q̇]`.
         pub fn rhs(&self, x: &[F; NX], u: &[F; NU]) -> [F; NX] {
-            let Params { m_r, Theta_r, m_w, Theta_w, l, r, g, .. } = self.params;
-            let [_, phi, dot_x, dot_phi] = *x;
-            let [T] = *u;
-            let (t0, t1) = phi.sin_cos();
-            let t2 = -(l * m_r * t1);
-            let eom_m = [
-                [Theta_w / (r * r) + m_r + m_w, t2],
-                [t2, Theta_r + l * l * m_r],
-            ];
-            let eom_f = [-T / r - l * m_r * t0 * dot_phi * dot_phi, g * l * m_r * t0];
-            let eom_a = solve(&eom_m, &eom_f);
-            [dot_x, dot_phi, eom_a[0], eom_a[1]]
+            let eom_a = self.accelerations(&[x[0], x[1]], &[x[2], x[3]], u);
+            [x[2], x[3], eom_a[0], eom_a[1]]
         }
         /// The kinetic energy `K`:
         ///

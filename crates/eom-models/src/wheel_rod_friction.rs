@@ -127,6 +127,7 @@ pub mod wheel_rod_friction {
             [[-(F::one() / r)], [F::zero()]]
         }
         /// The accelerations `q̈`, solving `M q̈ = F` numerically (never a symbolic inverse).
+        #[inline]
         pub fn accelerations(&self, q: &[F; N], qd: &[F; N], u: &[F; NU]) -> [F; N] {
             let Params { m_r, Theta_r, m_w, Theta_w, l, r, g, d, .. } = self.params;
             let [_, phi] = *q;
@@ -146,21 +147,8 @@ pub mod wheel_rod_friction {
         }
         /// The state-space right-hand side `ẋ = [q̇, q̈]` for the state `x = [q, q̇]`.
         pub fn rhs(&self, x: &[F; NX], u: &[F; NU]) -> [F; NX] {
-            let Params { m_r, Theta_r, m_w, Theta_w, l, r, g, d, .. } = self.params;
-            let [_, phi, dot_x, dot_phi] = *x;
-            let [T] = *u;
-            let t0 = F::one() / r;
-            let (t1, t2) = phi.sin_cos();
-            let t3 = F::one() / (r * r);
-            let t4 = -(l * m_r * t2);
-            let eom_m = [[Theta_w * t3 + m_r + m_w, t4], [t4, Theta_r + l * l * m_r]];
-            let eom_f = [
-                -T * t0 - d * t0 * dot_phi - d * t3 * dot_x
-                    - l * m_r * t1 * dot_phi * dot_phi,
-                -d * t0 * dot_x - d * dot_phi + g * l * m_r * t1,
-            ];
-            let eom_a = solve(&eom_m, &eom_f);
-            [dot_x, dot_phi, eom_a[0], eom_a[1]]
+            let eom_a = self.accelerations(&[x[0], x[1]], &[x[2], x[3]], u);
+            [x[2], x[3], eom_a[0], eom_a[1]]
         }
         /// The kinetic energy `K`:
         ///

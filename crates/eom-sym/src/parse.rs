@@ -26,6 +26,13 @@ const MAX_DEPTH: usize = 256;
 /// Highest time-derivative order `dot`/`ddot` may build.
 const MAX_ORDER: u8 = 8;
 
+/// The largest expression (distinct nodes) `dot`/`ddot` differentiate. A model's positions
+/// and definitions have tens of nodes (the tip of a 64-link chain about 200); each time
+/// derivative of a product of symbolic powers roughly doubles it and distributes numbers
+/// over its sums, so nested derivatives of a few hundred bytes of text could otherwise
+/// build millions of nodes.
+const MAX_DERIVATIVE_NODES: usize = 2_000;
+
 /// The names that are functions, in the order the error hint lists them.
 const FUNCTIONS: [&str; 8] = ["sin", "cos", "tan", "exp", "ln", "sqrt", "dot", "ddot"];
 
@@ -515,6 +522,15 @@ impl Parser<'_, '_> {
                             ),
                         ));
                     }
+                    let size = self.ex.dag_size(&[arg]);
+                    if size > MAX_DERIVATIVE_NODES {
+                        return Err(self.error_at(
+                            call_span,
+                            format!(
+                                "{f}() of an expression of {size} distinct nodes is above the limit of {MAX_DERIVATIVE_NODES}"
+                            ),
+                        ));
+                    }
                     let mut e = arg;
                     for _ in 0..order {
                         e = self.ex.dt(e);
@@ -756,6 +772,16 @@ mod tests {
             "time derivative of order 9 is above the limit of 8",
             0..30,
         );
+        // An expression too large to differentiate at parse time.
+        let big: Vec<String> = (1..=1100).map(|k| format!("x^{k}")).collect();
+        let text = format!("dot({})", big.join(" + "));
+        let mut ex = store();
+        match ex.parse(&text) {
+            Err(SymError::Parse { message, .. }) => {
+                assert!(message.contains("distinct nodes is above the limit of 2000"), "{message}")
+            }
+            other => panic!("{other:?}"),
+        }
         let mut ex = store();
         ex.plain("k");
         let err = ex.parse("dot(k)").unwrap_err();

@@ -43,6 +43,26 @@ impl Exprs {
         r
     }
 
+    /// The number of nodes of `e` written out as a tree (saturating at `u64::MAX`): what
+    /// printing it as text costs, where [`Exprs::dag_size`] is what the store holds. The
+    /// two differ by the sharing: a time derivative of a product of symbolic powers can
+    /// double the tree with each `dot` while the store grows by a few nodes.
+    pub fn tree_size(&self, e: Id) -> u64 {
+        let order = self.reachable(&[e]);
+        let mut size: HashMap<Id, u64> = HashMap::with_capacity(order.len());
+        for id in order {
+            let sum = |ids: &[Id]| ids.iter().fold(1u64, |a, c| a.saturating_add(size[c]));
+            let s = match self.node(id) {
+                Node::Num(_) | Node::Sym(_) => 1,
+                Node::Add(xs) | Node::Mul(xs) => sum(xs),
+                Node::Pow(b, k) => sum(&[*b, *k]),
+                Node::Call(_, a) => sum(&[*a]),
+            };
+            size.insert(id, s);
+        }
+        size[&e]
+    }
+
     /// The ids of every node reachable from `roots`, in increasing order, so children come
     /// before parents (the order in which to evaluate them). Iterative: no recursion depth.
     pub fn reachable(&self, roots: &[Id]) -> Vec<Id> {
