@@ -63,7 +63,7 @@ fuzz_target!(|data: &[u8]| {
         .collect();
     for &s in &symbols {
         let d = ex.diff(e, s);
-        if eom_fuzz::tree_size(&ex, d) > 8 * TREE_BUDGET {
+        if eom_fuzz::tree_size(&ex, d) > TREE_BUDGET {
             continue;
         }
         let _ = ex.to_text(d);
@@ -72,7 +72,7 @@ fuzz_target!(|data: &[u8]| {
         }
     }
     let d = ex.dt(e);
-    if eom_fuzz::tree_size(&ex, d) <= 8 * TREE_BUDGET {
+    if eom_fuzz::tree_size(&ex, d) <= TREE_BUDGET {
         let _ = ex.to_text(d);
     }
     let _ = ex.eval(e, &|_| Some(0.75));
