@@ -416,20 +416,21 @@ fn jacobians(
     let states: Vec<Symbol> =
         eq.coordinates().into_iter().chain(eq.velocities.iter().copied()).collect();
     let mut columns: Vec<Id> = Vec::with_capacity(2 * n * n);
-    // Which state symbols each entry contains: most entries of a large model depend on a
-    // few states, and differentiating by the others is a walk for nothing.
-    let mut memo = HashMap::new();
-    let mut has = |ex: &Exprs, e: Id, s: Symbol| contains(ex, e, s, &mut memo);
-    for &s in &states {
+    // Which states each entry contains: most entries of a large model depend on a few
+    // states, and differentiating by the others is a walk for nothing.
+    let mut entries: Vec<Id> = forms.forcing.clone();
+    entries.extend(forms.mass_matrix.iter().flatten());
+    let holds = StateSets::new(ex, &entries, &states);
+    for (k, &s) in states.iter().enumerate() {
+        // The entries with `s`, differentiated in one walk (they share their sums).
+        let with: Vec<Id> = entries.iter().copied().filter(|&e| holds.has(e, k)).collect();
+        let derivatives: HashMap<Id, Id> =
+            with.iter().copied().zip(ex.diff_many(&with, s)).collect();
         for i in 0..n {
-            let df =
-                if has(ex, forms.forcing[i], s) { ex.diff(forms.forcing[i], s) } else { ex.zero() };
+            let df = derivatives.get(&forms.forcing[i]).copied().unwrap_or_else(|| ex.zero());
             let mut terms = vec![df];
             for (j, &aj) in a.iter().enumerate() {
-                if !has(ex, forms.mass_matrix[i][j], s) {
-                    continue;
-                }
-                let dm = ex.diff(forms.mass_matrix[i][j], s);
+                let Some(&dm) = derivatives.get(&forms.mass_matrix[i][j]) else { continue };
                 let t = ex.mul2(dm, aj);
                 terms.push(ex.neg(t));
             }
@@ -508,22 +509,55 @@ fn jacobians(
     let _ = writeln!(out, "let _ = &eom_m;\neom_b\n}}");
 }
 
-/// Whether `e` contains the symbol `s` (memoized per node and symbol).
-fn contains(ex: &Exprs, e: Id, s: Symbol, memo: &mut HashMap<(Id, Symbol), bool>) -> bool {
-    if let Some(&v) = memo.get(&(e, s)) {
-        return v;
-    }
-    let v = match ex.node(e) {
-        eom_sym::Node::Num(_) => false,
-        eom_sym::Node::Sym(t) => *t == s,
-        eom_sym::Node::Add(xs) | eom_sym::Node::Mul(xs) => {
-            xs.iter().any(|&x| contains(ex, x, s, memo))
+/// Which of a list of symbols each node below some roots contains: a bit set per node,
+/// computed children before parents in one pass.
+struct StateSets {
+    words: usize,
+    bits: HashMap<Id, Vec<u64>>,
+}
+
+impl StateSets {
+    fn new(ex: &Exprs, roots: &[Id], symbols: &[Symbol]) -> StateSets {
+        let words = symbols.len().div_ceil(64).max(1);
+        let index: HashMap<Symbol, usize> =
+            symbols.iter().enumerate().map(|(k, &s)| (s, k)).collect();
+        let mut bits: HashMap<Id, Vec<u64>> = HashMap::new();
+        // `reachable` lists children before parents.
+        for id in ex.reachable(roots) {
+            let mut set = vec![0u64; words];
+            let union = |child: &Id, set: &mut [u64]| {
+                for (w, c) in set.iter_mut().zip(&bits[child]) {
+                    *w |= c;
+                }
+            };
+            match ex.node(id) {
+                eom_sym::Node::Num(_) => {}
+                eom_sym::Node::Sym(t) => {
+                    if let Some(&k) = index.get(t) {
+                        set[k / 64] |= 1 << (k % 64);
+                    }
+                }
+                eom_sym::Node::Add(xs) | eom_sym::Node::Mul(xs) => {
+                    for x in xs.iter() {
+                        union(x, &mut set);
+                    }
+                }
+                eom_sym::Node::Pow(b, x) => {
+                    union(b, &mut set);
+                    union(x, &mut set);
+                }
+                eom_sym::Node::Call(_, a) => union(a, &mut set),
+            }
+            bits.insert(id, set);
         }
-        eom_sym::Node::Pow(b, x) => contains(ex, *b, s, memo) || contains(ex, *x, s, memo),
-        eom_sym::Node::Call(_, a) => contains(ex, *a, s, memo),
-    };
-    memo.insert((e, s), v);
-    v
+        StateSets { words, bits }
+    }
+
+    /// Whether the root `e` contains symbol number `k`.
+    fn has(&self, e: Id, k: usize) -> bool {
+        debug_assert!(k / 64 < self.words);
+        self.bits[&e][k / 64] & (1 << (k % 64)) != 0
+    }
 }
 
 /// Sums of at least this many terms are factored before they are emitted (see

@@ -12,6 +12,17 @@ impl Exprs {
         self.derive(e, &mut memo, &mut |ex, t| if t == s { ex.one() } else { ex.zero() })
     }
 
+    /// `∂e/∂s` for every `e` of `es`, in one walk: subexpressions the expressions share (a
+    /// matrix's entries share many) are differentiated once.
+    pub fn diff_many(&mut self, es: &[Id], s: Symbol) -> Vec<Id> {
+        let mut memo = HashMap::new();
+        es.iter()
+            .map(|&e| {
+                self.derive(e, &mut memo, &mut |ex, t| if t == s { ex.one() } else { ex.zero() })
+            })
+            .collect()
+    }
+
     /// `∂e/∂x` for an expression `x` that is a symbol; `None` when `x` is not a symbol.
     pub fn diff_wrt(&mut self, e: Id, x: Id) -> Option<Id> {
         let s = self.as_sym(x)?;
