@@ -40,6 +40,7 @@
 pub mod checked_in;
 mod emit;
 mod error;
+mod format;
 mod module;
 mod names;
 mod solve;
@@ -109,7 +110,7 @@ pub fn tokens(
     opts: &Options,
 ) -> Result<proc_macro2::TokenStream, CodegenError> {
     names::check(eq)?;
-    let (source, _) = module::module(eq, opts);
+    let (source, _, _) = module::module(eq, opts);
     source.parse::<proc_macro2::TokenStream>().map_err(|e| CodegenError::Syntax(e.to_string()))
 }
 
@@ -124,9 +125,8 @@ pub fn generate_with_stats(
     opts: &Options,
 ) -> Result<(String, Stats), CodegenError> {
     names::check(eq)?;
-    let (source, stats) = module::module(eq, opts);
-    let file: syn::File =
-        syn::parse_str(&source).map_err(|e| CodegenError::Syntax(format!("{e}\n{source}")))?;
+    let (source, stats, cuts) = module::module(eq, opts);
+    let formatted = format::format(&source, &cuts)?;
     let mut text = String::new();
     if let Some(h) = &opts.header {
         for line in h.lines() {
@@ -134,7 +134,7 @@ pub fn generate_with_stats(
         }
         text.push('\n');
     }
-    text.push_str(&prettyplease::unparse(&file));
+    text.push_str(&formatted);
     Ok((text, stats))
 }
 

@@ -119,7 +119,7 @@ fn matrix(rows: &[Vec<String>]) -> String {
 }
 
 /// Generates the module for `eq`, as Rust source (not yet formatted).
-pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
+pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats, Vec<usize>) {
     let sys = &eq.system;
     let mut ex = sys.exprs.clone();
     let forms = Forms::new(eq, &mut ex);
@@ -203,12 +203,15 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
     );
 
     let _ = writeln!(out, "impl<F: Float> {ty}<F> {{");
+    // Where the impl's methods start, in runs that can be formatted apart (`format.rs`).
+    let mut cuts = vec![out.len()];
     doc(&mut out, "A model with the given parameters.");
     let _ = writeln!(out, "pub fn new(params: Params<F>) -> Self {{ {ty} {{ params }} }}");
 
     let coord_names: Vec<&str> = sys.coordinates.iter().map(|c| c.name.as_str()).collect();
     let mm: Vec<Id> = forms.mass_matrix.iter().flatten().copied().collect();
 
+    cuts.push(out.len());
     // mass_matrix
     {
         let mut d = String::from("The mass matrix `M(q)`:\n\n```text\n");
@@ -229,6 +232,7 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
         let _ = writeln!(out, "\n{}\n}}", matrix(&rows));
     }
 
+    cuts.push(out.len());
     // forcing
     {
         let mut d = String::from("The forcing `F(q, q̇, u)` of `M q̈ = F`:\n\n```text\n");
@@ -248,6 +252,7 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
         let _ = writeln!(out, "\n{}\n}}", array(&codes));
     }
 
+    cuts.push(out.len());
     // input_matrix: B = ∂F/∂u (F is affine in u when it exists).
     let b: Vec<Vec<Id>> = match &eq.input_matrix {
         Some(b) => b.clone(),
@@ -292,6 +297,7 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
         let _ = writeln!(out, "\n{}\n}}", matrix(&rows));
     }
 
+    cuts.push(out.len());
     // The M, F block once, in `accelerations`; `rhs` calls it (inlined by the compiler, so
     // the block is not written twice: at 64 links it is a megabyte of source).
     let mf: Vec<Id> = mm.iter().chain(&forms.forcing).copied().collect();
@@ -323,6 +329,7 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
         let _ = writeln!(out, "{}\n}}", array(&items));
     }
 
+    cuts.push(out.len());
     // energies
     for (name, e, shown, what, with_qd) in [
         ("kinetic_energy", forms.kinetic_energy, eq.kinetic_energy, "The kinetic energy `K`", true),
@@ -353,9 +360,11 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
         "pub fn energy(&self, x: &[F; NX]) -> F {{ let mut q = [F::zero(); N]; let mut qd = [F::zero(); N]; q.copy_from_slice(&x[..N]); qd.copy_from_slice(&x[N..]); self.kinetic_energy(&q, &qd) + self.potential_energy(&q) }}"
     );
 
+    cuts.push(out.len());
     if opts.jacobians {
         jacobians(&mut out, eq, &forms, &mut ex, &leaves, &prefix, &mf, &mf_block_text);
     }
+    cuts.push(out.len());
     let _ = writeln!(out, "}}");
 
     out.push_str(&solve_fn(n));
@@ -375,7 +384,7 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats) {
         dynamics_impl(&mut out, &ty, path);
     }
     let _ = writeln!(out, "}}");
-    (out, stats)
+    (out, stats, cuts)
 }
 
 /// Text of the shared `M`, `F` block (used by the Jacobians too).
