@@ -182,23 +182,10 @@ fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
     }
 }
 
-/// Greatest common divisor of two machine integers' magnitudes (binary GCD).
-fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
-    if a == 0 || b == 0 {
-        return a | b;
-    }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
-    loop {
-        b >>= b.trailing_zeros();
-        if a > b {
-            std::mem::swap(&mut a, &mut b);
-        }
-        b -= a;
-        if b == 0 {
-            return a << shift;
-        }
-    }
+/// Greatest common divisor of two machine integers' magnitudes.
+fn gcd_u64(a: u64, b: u64) -> u64 {
+    // The gcd divides `a`, so it fits.
+    gcd_u128(u128::from(a), u128::from(b)) as u64
 }
 
 impl Rational {
