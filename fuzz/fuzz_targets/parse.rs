@@ -9,7 +9,7 @@ use libfuzzer_sys::fuzz_target;
 /// The largest [`eom_fuzz::expansion_estimate`] whose canonical form is computed.
 const BUDGET: u64 = 256;
 
-/// The largest [`eom_fuzz::tree_size`] printed and differentiated: a tree this size prints
+/// The largest [`Exprs::tree_size`] printed and differentiated: a tree this size prints
 /// in milliseconds; derivatives of larger ones (nested `dot` of symbolic powers) are
 /// exponentially large answers, not faults.
 const TREE_BUDGET: u64 = 20_000;
@@ -32,7 +32,7 @@ fuzz_target!(|data: &[u8]| {
     ex.parameter("l");
     ex.input("u");
     let Ok(e) = ex.parse_declaring(text) else { return };
-    if eom_fuzz::tree_size(&ex, e) > TREE_BUDGET {
+    if ex.tree_size(e) > TREE_BUDGET {
         return;
     }
 
@@ -63,7 +63,7 @@ fuzz_target!(|data: &[u8]| {
         .collect();
     for &s in &symbols {
         let d = ex.diff(e, s);
-        if eom_fuzz::tree_size(&ex, d) > TREE_BUDGET {
+        if ex.tree_size(d) > TREE_BUDGET {
             continue;
         }
         let _ = ex.to_text(d);
@@ -72,7 +72,7 @@ fuzz_target!(|data: &[u8]| {
         }
     }
     let d = ex.dt(e);
-    if eom_fuzz::tree_size(&ex, d) <= TREE_BUDGET {
+    if ex.tree_size(d) <= TREE_BUDGET {
         let _ = ex.to_text(d);
     }
     let _ = ex.eval(e, &|_| Some(0.75));

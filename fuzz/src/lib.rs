@@ -74,14 +74,6 @@ fn estimate(ex: &Exprs, e: Id, memo: &mut HashMap<Id, u64>) -> u64 {
     v
 }
 
-/// The number of nodes of `e` written out as a tree ([`Exprs::tree_size`]): a time
-/// derivative of a product of symbolic powers doubles the tree with each `dot` while the
-/// store grows by a few nodes, so the text of an answer can be megabytes. That is the size
-/// of the answer, not a fault, so the parse target skips printing and deriving such trees.
-pub fn tree_size(ex: &Exprs, e: Id) -> u64 {
-    ex.tree_size(e)
-}
-
 /// The length of the longest number in `e` as text. Exact rationals of hundreds of digits
 /// in exponents are multiplied and reduced (a gcd each time) by every derivative and
 /// printed whole: correct, bounded by the input (`literal_magnitude`), and slow only in

@@ -749,33 +749,23 @@ struct Curve<'a> {
     stays_up: bool,
 }
 
-const COLORS: [RGBColor; 4] =
-    [RGBColor(0, 90, 181), RGBColor(220, 50, 32), RGBColor(0, 140, 70), RGBColor(140, 80, 160)];
-
 /// Panels x, phi and T over time, the runs overlaid; written atomically.
 fn plot(path: &Path, title: &str, runs: &[Curve], scenario: Scenario) -> Result<(), Failure> {
     crate::plot::check_extension(path)?;
     crate::plot::register_font();
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = dir.join(format!(".tmp{}.{name}", std::process::id()));
     let size = (900, 3 * 280 + 60);
-    let result = if name.ends_with(".svg") {
-        let root = SVGBackend::new(&tmp, size).into_drawing_area();
-        draw(&root, title, runs, scenario).and_then(|()| root.present().map_err(|e| e.to_string()))
-    } else {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-        draw(&root, title, runs, scenario).and_then(|()| root.present().map_err(|e| e.to_string()))
-    };
-    let result = result.and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(Failure::Other(anyhow::anyhow!(
-            "cannot write the plot {}: {e}",
-            path.display()
-        )));
-    }
-    Ok(())
+    let svg = path.extension().is_some_and(|e| e == "svg");
+    crate::write_atomically(path, "the plot ", |tmp| {
+        if svg {
+            let root = SVGBackend::new(tmp, size).into_drawing_area();
+            draw(&root, title, runs, scenario)
+                .and_then(|()| root.present().map_err(|e| e.to_string()))
+        } else {
+            let root = BitMapBackend::new(tmp, size).into_drawing_area();
+            draw(&root, title, runs, scenario)
+                .and_then(|()| root.present().map_err(|e| e.to_string()))
+        }
+    })
 }
 
 fn draw<DB: DrawingBackend>(
@@ -835,7 +825,7 @@ fn draw<DB: DrawingBackend>(
             ))
             .map_err(err)?;
         for (k, (label, matched, points)) in series.into_iter().enumerate() {
-            let color = COLORS[k % COLORS.len()];
+            let color = crate::plot::COLORS[k % crate::plot::COLORS.len()];
             // The matched loops thick, the wrong-model ones thin.
             let width = if matched { 3 } else { 1 };
             chart

@@ -97,7 +97,7 @@ pub fn load_model(path: &Path) -> Result<eom_mech::System, Failure> {
     eom_model::load_file(path).map_err(|e| Failure::Model(e.to_string()))
 }
 
-/// Writes `text` to `path` (atomically: a temporary file, then a rename) or to stdout.
+/// Writes `text` to `path` (atomically, see [`write_atomically`]) or to stdout.
 pub fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
     match path {
         None => {
@@ -107,21 +107,29 @@ pub fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
             Ok(())
         }
         Some(path) => {
-            let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-            let name =
-                path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-            let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-            let result = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
-            if let Err(e) = result {
-                let _ = std::fs::remove_file(&tmp);
-                return Err(Failure::Other(anyhow::anyhow!(
-                    "cannot write {}: {e}",
-                    path.display()
-                )));
-            }
-            Ok(())
+            write_atomically(path, "", |tmp| std::fs::write(tmp, text).map_err(|e| e.to_string()))
         }
     }
+}
+
+/// Writes `path` atomically: `write` fills a temporary file beside it (with the same
+/// extension, which image backends go by), which is then renamed over `path`. On an error
+/// the temporary file is removed and the error names `path` (`what` says what it is, e.g.
+/// `"the plot "`), so no truncated file is ever left.
+pub fn write_atomically(
+    path: &Path,
+    what: &str,
+    write: impl FnOnce(&Path) -> Result<(), String>,
+) -> Result<(), Failure> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = dir.join(format!(".tmp{}.{name}", std::process::id()));
+    let result = write(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(Failure::Other(anyhow::anyhow!("cannot write {what}{}: {e}", path.display())));
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -32,33 +32,25 @@ pub fn check_extension(path: &Path) -> Result<(), Failure> {
     }
 }
 
-const COLORS: [RGBColor; 4] =
+/// The colours of the runs in a plot, in order.
+pub(crate) const COLORS: [RGBColor; 4] =
     [RGBColor(0, 90, 181), RGBColor(220, 50, 32), RGBColor(0, 140, 70), RGBColor(140, 80, 160)];
 
 /// One panel per coordinate, the runs overlaid with a legend; written atomically.
 pub fn time_histories(path: &Path, title: &str, runs: &[&Run]) -> Result<(), Failure> {
     check_extension(path)?;
     register_font();
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = dir.join(format!(".tmp{}.{name}", std::process::id()));
     let size = (900, 300 * runs[0].coordinates.len().max(1) as u32 + 60);
-    let result = if name.ends_with(".svg") {
-        let root = SVGBackend::new(&tmp, size).into_drawing_area();
-        draw(&root, title, runs).and_then(|()| root.present().map_err(|e| e.to_string()))
-    } else {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-        draw(&root, title, runs).and_then(|()| root.present().map_err(|e| e.to_string()))
-    };
-    let result = result.and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(Failure::Other(anyhow::anyhow!(
-            "cannot write the plot {}: {e}",
-            path.display()
-        )));
-    }
-    Ok(())
+    let svg = path.extension().is_some_and(|e| e == "svg");
+    crate::write_atomically(path, "the plot ", |tmp| {
+        if svg {
+            let root = SVGBackend::new(tmp, size).into_drawing_area();
+            draw(&root, title, runs).and_then(|()| root.present().map_err(|e| e.to_string()))
+        } else {
+            let root = BitMapBackend::new(tmp, size).into_drawing_area();
+            draw(&root, title, runs).and_then(|()| root.present().map_err(|e| e.to_string()))
+        }
+    })
 }
 
 fn draw<DB: DrawingBackend>(

@@ -476,12 +476,7 @@ impl Exprs {
     fn merge_monomials(&mut self, a: Id, b: Id) -> Option<Id> {
         let simple = |ex: &Exprs, f: Id| match ex.node(f) {
             Node::Sym(_) | Node::Call(..) => true,
-            Node::Pow(base, e) => {
-                matches!(
-                    ex.node(*base),
-                    Node::Sym(_) | Node::Call(Func::Sin | Func::Cos | Func::Tan | Func::Ln, _)
-                ) && matches!(ex.node(*e), Node::Num(_))
-            }
+            Node::Pow(base, e) => ex.is_plain_power(*base, *e),
             _ => false,
         };
         let parts = |ex: &Exprs, m: Id| -> Option<(Option<Id>, Vec<Id>)> {
@@ -692,6 +687,15 @@ impl Exprs {
         self.pow(a, half)
     }
 
+    /// Whether `base ^ exponent` is a symbol, or a sine, cosine, tangent or logarithm, to a
+    /// number: a power the constructors keep as it is.
+    fn is_plain_power(&self, base: Id, exponent: Id) -> bool {
+        matches!(
+            self.node(base),
+            Node::Sym(_) | Node::Call(Func::Sin | Func::Cos | Func::Tan | Func::Ln, _)
+        ) && matches!(self.node(exponent), Node::Num(_))
+    }
+
     /// `base ^ exponent`, simplified where that is valid for all real values.
     pub fn pow(&mut self, base: Id, exponent: Id) -> Id {
         // The common cases first, without cloning: x^1 = x, x^0 = 1 (ids 1 and 0 are the
@@ -702,11 +706,7 @@ impl Exprs {
         if exponent == self.zero() {
             return self.one();
         }
-        if matches!(
-            self.node(base),
-            Node::Sym(_) | Node::Call(Func::Sin | Func::Cos | Func::Tan | Func::Ln, _)
-        ) && matches!(self.node(exponent), Node::Num(_))
-        {
+        if self.is_plain_power(base, exponent) {
             return self.intern(Node::Pow(base, exponent));
         }
         let e_num = self.as_num(exponent).cloned();
