@@ -55,8 +55,7 @@ impl TapeRhs {
         let eq = eom_tests::derive("wheel_rod");
         let mut symbols: Vec<Symbol> =
             eq.system.parameters.iter().map(|p| p.quantity.symbol).collect();
-        symbols.extend(eq.coordinates());
-        symbols.extend(eq.velocities.iter().copied());
+        symbols.extend(eq.state.symbols());
         symbols.extend(eq.inputs());
         let mut roots: Vec<_> = eq.mass_matrix.iter().flatten().copied().collect();
         roots.extend(&eq.forcing);

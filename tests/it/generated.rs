@@ -381,7 +381,7 @@ impl Symbolic {
         assert_eq!(params, C::default_params(), "{}: Params::default()", C::NAME);
         let mut symbols: Vec<Symbol> = sys.parameters.iter().map(|p| p.quantity.symbol).collect();
         symbols.extend(eq.coordinates());
-        symbols.extend(eq.velocities.iter().copied());
+        symbols.extend(eq.state.speeds.iter().copied());
         symbols.extend(eq.inputs());
         Symbolic { eq, symbols, params }
     }

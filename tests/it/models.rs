@@ -67,9 +67,9 @@ fn mass_matrix_is_the_hessian_of_kinetic_energy() {
     for_each_model(|path| {
         let eq = derive_path(path);
         let mut ex = eq.system.exprs.clone();
-        for (i, &vi) in eq.velocities.iter().enumerate() {
+        for (i, &vi) in eq.state.speeds.iter().enumerate() {
             let dk = ex.diff(eq.kinetic_energy, vi);
-            for (j, &vj) in eq.velocities.iter().enumerate() {
+            for (j, &vj) in eq.state.speeds.iter().enumerate() {
                 let h = ex.diff(dk, vj);
                 let h = ex.canonical(h);
                 assert_eq!(h, eq.mass_matrix[i][j], "{} M[{i}][{j}]", relative(path));

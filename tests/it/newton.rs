@@ -89,7 +89,7 @@ fn at_rest_upright_the_ground_carries_the_weight() {
         }
 
         // And symbolically: D F_N = D (m_w + m_r) g at rest, as a canonical identity.
-        let nt = eq.derivation.newton.clone().unwrap();
+        let nt = eq.newton_terms().cloned().unwrap();
         let numerator = eq.reaction("F_N").unwrap().numerator.unwrap();
         let tn = eq.reaction("F_T").unwrap().numerator.unwrap();
         let ex = &mut eq.system.exprs;
@@ -115,8 +115,8 @@ fn at_rest_upright_the_ground_carries_the_weight() {
 #[test]
 fn wheel_rod_free_bodies_are_eq_5_to_8() {
     let mut eq = newton("wheel_rod");
-    let nt = eq.derivation.newton.clone().unwrap();
-    let names: Vec<String> = eq.reactions.iter().map(|r| r.name.clone()).collect();
+    let nt = eq.newton_terms().cloned().unwrap();
+    let names: Vec<String> = eq.reactions().iter().map(|r| r.name.clone()).collect();
     let ex = &mut eq.system.exprs;
     // ψ̈ = −ẍ/r (eq. 2), ẍ_r and ÿ_r from eq. (1).
     let eq5_6 = [
@@ -171,7 +171,7 @@ fn reduced_equations_and_reactions_agree_with_m_and_f() {
         ["wheel_rod", "wheel_rod_motor", "wheel_rod_friction", "cart_pole", "double_pendulum"]
     {
         let eq = newton(name);
-        let nt = eq.derivation.newton.as_ref().unwrap();
+        let nt = eq.newton_terms().unwrap();
         let ex = &eq.system.exprs;
         let n = eq.dof();
         let mut seed = 0x9e37_79b9_u64;
@@ -185,7 +185,7 @@ fn reduced_equations_and_reactions_agree_with_m_and_f() {
             let mut vals: Vec<(Symbol, f64)> = Vec::new();
             for (i, c) in eq.system.coordinates.iter().enumerate() {
                 vals.push((c.symbol, next()));
-                vals.push((eq.velocities[i], next()));
+                vals.push((eq.state.speeds[i], next()));
             }
             for u in &eq.system.inputs {
                 vals.push((u.symbol, next()));
@@ -199,7 +199,12 @@ fn reduced_equations_and_reactions_agree_with_m_and_f() {
             let f = ex.eval_many(&eq.forcing, &base).unwrap();
             let qdd = solve(m, f);
             let full = |s: Symbol| {
-                eq.accelerations.iter().position(|&a| a == s).map(|j| qdd[j]).or_else(|| base(s))
+                eq.state
+                    .speed_rates
+                    .iter()
+                    .position(|&a| a == s)
+                    .map(|j| qdd[j])
+                    .or_else(|| base(s))
             };
             // Each equation left holds at that q̈.
             for r in &nt.reduced {
@@ -208,7 +213,7 @@ fn reduced_equations_and_reactions_agree_with_m_and_f() {
                 assert!((l - rr).abs() < 1e-9 * (1.0 + l.abs()), "{name}: (N{})", r.equation + 1);
             }
             assert_eq!(nt.reduced.len(), n);
-            for r in &eq.reactions {
+            for r in eq.reactions() {
                 let a = ex.eval(r.in_accelerations, &full).unwrap();
                 let b = ex.eval(r.value.unwrap(), &base).unwrap();
                 assert!((a - b).abs() < 1e-9 * (1.0 + a.abs()), "{name}: {} {a} vs {b}", r.name);
@@ -322,9 +327,9 @@ fn n_link_pendulum_on_a_cart_newton_equals_lagrange() {
         let a = compare(&l, &n);
         assert!(a.equal, "{links} links: {a:?}");
         assert_eq!(a.method, Method::Canonical, "{links} links");
-        assert_eq!(n.reactions.len(), 2 * links + 1);
+        assert_eq!(n.reactions().len(), 2 * links + 1);
         let cramer = links < eom_mech::CRAMER_MAX; // links + 1 coordinates
-        assert!(n.reactions.iter().all(|r| r.value.is_some() == cramer), "{links} links");
+        assert!(n.reactions().iter().all(|r| r.value.is_some() == cramer), "{links} links");
         eprintln!("{links} links: lagrange {tl:?}, newton {tn:?}");
     }
 }
@@ -363,11 +368,11 @@ fn json_reactions_parse_back() {
         let json = eom_report::json(&eq);
         assert_eq!(json["method"], "newton");
         let mut ex = eq.system.exprs.clone();
-        for r in &eq.reactions {
+        for r in eq.reactions() {
             let text = json["reactions"][&r.name].as_str().expect("an expression string");
             assert_eq!(ex.parse(text).unwrap(), r.value.unwrap(), "{}: {text}", r.name);
         }
-        for f in &eq.derivation.newton.as_ref().unwrap().friction {
+        for f in &eq.newton_terms().unwrap().friction {
             let text = json["friction"][&f.contact].as_str().expect("an expression string");
             assert_eq!(ex.parse(text).unwrap(), f.ratio, "{text}");
         }

@@ -95,8 +95,8 @@ fn couple_gives_eq_14() {
     let mut eq = eom_tests::derive("wheel_rod_couple");
     let ex = &mut eq.system.exprs;
     let q_x = ex.parse("-T/r").unwrap();
-    assert_eq!(eq.derivation.loads[0].generalized, vec![q_x, ex.zero()]);
-    assert_eq!(eq.derivation.loads[0].forces.len(), 2);
+    assert_eq!(eq.loads[0].generalized, vec![q_x, ex.zero()]);
+    assert_eq!(eq.loads[0].forces.len(), 2);
     check_against_eq_15("wheel_rod_couple", 0);
 }
 
@@ -104,7 +104,7 @@ fn couple_gives_eq_14() {
 #[test]
 fn lagrange_terms_are_eq_7_and_8() {
     let mut eq = eom_tests::derive("wheel_rod");
-    let terms = eq.derivation.lagrange.clone();
+    let terms = eq.lagrange_terms().unwrap().to_vec();
     let ex = &mut eq.system.exprs;
     let residual = |ex: &mut eom_sym::Exprs, t: &eom_mech::LagrangeTerms| {
         let lhs = ex.sub(t.ddt_dk_dqd, t.dk_dq);

@@ -32,8 +32,7 @@ pub fn model_file(links: usize, base: Base) -> Result<String> {
 /// Loads the chain's model file and derives it: the input of every later stage.
 pub fn derive(links: usize, base: Base) -> Result<Equations> {
     let text = model_file(links, base)?;
-    let sys = eom_model::load_str(&text, "chain.toml").map_err(|e| anyhow::anyhow!("{e}"))?;
-    Ok(eom_mech::lagrange(&sys)?)
+    Ok(eom_model::derive_str(&text, "chain.toml", eom_mech::Method::Lagrange)?)
 }
 
 /// The code generator's options for the benchmark: with or without the Jacobians.

@@ -66,7 +66,7 @@ proptest! {
         let a = eom_mech::compare(&l, &n);
         prop_assert!(a.equal, "{:?}", a.differences);
         prop_assert_eq!(a.method, Method::Canonical);
-        prop_assert_eq!(n.reactions.len(), 2 * links.len() + if base == Base::Cart { 1 } else { 2 });
+        prop_assert_eq!(n.reactions().len(), 2 * links.len() + if base == Base::Cart { 1 } else { 2 });
     }
 
     /// Without input and without dissipation, `K + Π` is constant along a trajectory of

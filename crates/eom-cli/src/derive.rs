@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
+use eom_mech::Method;
 
 use crate::{Failure, load_model};
 
@@ -46,15 +47,18 @@ enum DeriveMethod {
 
 pub fn run(args: DeriveArgs) -> Result<(), Failure> {
     let system = load_model(&args.model)?;
-    let failed = |e: eom_mech::MechError| Failure::Model(format!("{}: {e}", args.model.display()));
+    let path = args.model.display().to_string();
+    let derive = |method| {
+        eom_model::derive(&system, method, &path).map_err(|e| Failure::Model(e.to_string()))
+    };
     let json = |v: serde_json::Value| -> Result<String, Failure> {
         let mut s = serde_json::to_string_pretty(&v).map_err(anyhow::Error::from)?;
         s.push('\n');
         Ok(s)
     };
     let out = if args.method == DeriveMethod::Both {
-        let l = eom_mech::lagrange(&system).map_err(failed)?;
-        let n = eom_mech::newton(&system).map_err(failed)?;
+        let l = derive(Method::Lagrange)?;
+        let n = derive(Method::Newton)?;
         let a = eom_mech::compare(&l, &n);
         match args.format {
             Format::Text => eom_report::text_both(&l, &n, &a),
@@ -63,12 +67,11 @@ pub fn run(args: DeriveArgs) -> Result<(), Failure> {
             Format::Json => json(eom_report::json_both(&l, &n, &a))?,
         }
     } else {
-        let eq = if args.method == DeriveMethod::Newton {
-            eom_mech::newton(&system)
+        let eq = derive(if args.method == DeriveMethod::Newton {
+            Method::Newton
         } else {
-            eom_mech::lagrange(&system)
-        }
-        .map_err(failed)?;
+            Method::Lagrange
+        })?;
         match args.format {
             Format::Text => eom_report::text(&eq),
             Format::Markdown => eom_report::markdown(&eq),

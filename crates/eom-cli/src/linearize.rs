@@ -13,7 +13,7 @@ use eom_mech::Equations;
 use eom_sym::{Exprs, Id, Rational};
 use serde_json::json;
 
-use crate::{Failure, load_model};
+use crate::Failure;
 
 /// Where to linearize, and with which parameters.
 #[derive(Args, Debug, Clone, Default)]
@@ -129,10 +129,9 @@ fn unknown(flag: &str, what: &str, name: &str, known: &[String]) -> Failure {
 /// and `--input` (searching the coordinates not named for an equilibrium), linearizes
 /// there, and checks that it is an equilibrium (exit 1 with what does not vanish if not).
 pub fn prepare(path: &Path, args: &PointArgs) -> Result<Prepared, Failure> {
-    let system = load_model(path)?;
-    let mut eq = eom_mech::lagrange(&system)
-        .map_err(|e| Failure::Model(format!("{}: {e}", path.display())))?;
+    let mut eq = crate::derive_model(path, eom_mech::Method::Lagrange)?;
     let n = eq.dof();
+    let nx = eq.state.len();
     let parameter_names: Vec<String> =
         eq.system.parameters.iter().map(|p| p.quantity.name.clone()).collect();
     for a in &args.set {
@@ -158,9 +157,9 @@ pub fn prepare(path: &Path, args: &PointArgs) -> Result<Prepared, Failure> {
         (u_exact[k], u[k]) = (id, value);
     }
     let state_names = symbolic::state_names(&eq);
-    let mut x_exact = vec![zero; 2 * n];
-    let mut x = vec![0.0; 2 * n];
-    let mut given = vec![false; 2 * n];
+    let mut x_exact = vec![zero; nx];
+    let mut x = vec![0.0; nx];
+    let mut given = vec![false; nx];
     for a in args.at.iter().filter(|a| !a.trim().is_empty()) {
         let (name, id, value) = exact_assignment(&mut eq.system.exprs, a, "--at")?;
         let alias =
@@ -380,7 +379,7 @@ fn header(p: &Prepared) -> String {
 fn latex_header(p: &Prepared) -> String {
     let ex = &p.eq.system.exprs;
     let mut names: Vec<String> = p.eq.coordinates().iter().map(|&s| ex.symbol_latex(s)).collect();
-    names.extend(p.eq.velocities.iter().map(|&s| ex.symbol_latex(s)));
+    names.extend(p.eq.state.speeds.iter().map(|&s| ex.symbol_latex(s)));
     let inputs: Vec<String> = p.eq.inputs().iter().map(|&s| ex.symbol_latex(s)).collect();
     format!(
         "% {} linearized at {}\n\\[\n  x = {}^\\mathsf{{T}}, \\qquad u = {}^\\mathsf{{T}}, \\qquad \\delta\\dot x = A\\,\\delta x + B\\,\\delta u\n\\]\n",
@@ -396,10 +395,9 @@ fn symbolic_output(p: &mut Prepared, format: Format) -> Result<String, Failure> 
     let state_space = p.jacobians.state_space(&mut p.eq.system.exprs);
     let ex = &p.eq.system.exprs;
     let jac = &p.jacobians;
-    let coords: Vec<String> = p.eq.system.coordinates.iter().map(|c| c.name.clone()).collect();
-    let vels: Vec<String> = coords.iter().map(|c| format!("{c}_dot")).collect();
     let inputs = symbolic::input_names(&p.eq);
     let states = symbolic::state_names(&p.eq);
+    let (coords, vels) = (states[..n].to_vec(), states[n..].to_vec());
     let text_of = |m: &[Vec<Id>]| -> Vec<Vec<String>> {
         m.iter().map(|r| r.iter().map(|&e| ex.to_text(e)).collect()).collect()
     };

@@ -97,6 +97,11 @@ pub fn load_model(path: &Path) -> Result<eom_mech::System, Failure> {
     eom_model::load_file(path).map_err(|e| Failure::Model(e.to_string()))
 }
 
+/// Loads a model file and derives it by `method`: diagnostics, or `path: why`.
+pub fn derive_model(path: &Path, method: eom_mech::Method) -> Result<eom_mech::Equations, Failure> {
+    eom_model::derive_file(path, method).map_err(|e| Failure::Model(e.to_string()))
+}
+
 /// Writes `text` to `path` (atomically, see [`write_atomically`]) or to stdout.
 pub fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
     match path {

@@ -38,9 +38,7 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
     for (path, label) in
         [(&corrected, "corrected model (b = 0)"), (&benchmark, "benchmark model (b = 1)")]
     {
-        let system = crate::load_model(path)?;
-        let eq = eom_mech::lagrange(&system)
-            .map_err(|e| Failure::Model(format!("{}: {e}", path.display())))?;
+        let eq = crate::derive_model(path, eom_mech::Method::Lagrange)?;
         let name = &eq.system.name;
         crate::write_output(
             Some(&args.out_dir.join(format!("{name}.md"))),

@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use eom_mech::ReactionAxis;
 use eom_sim::Solution;
 use eom_sym::{Symbol, Tape};
 use eom_tape::TapeModel;
@@ -11,7 +12,7 @@ use eom_tape::TapeModel;
 use crate::Failure;
 
 /// The reactions of a model (from Newton–Euler), compiled to a tape over
-/// `[q, q̇, q̈, u, parameters]`.
+/// `[q, q̇, q̈, u, parameters]` (the state, the speeds' rates, the inputs, the parameters).
 #[derive(Debug)]
 pub struct Reactions {
     tape: Tape,
@@ -19,34 +20,36 @@ pub struct Reactions {
     /// (contact, index of tangential, index of normal) per rolling contact.
     friction: Vec<(String, usize, usize)>,
     parameters: Vec<f64>,
+    /// Coordinates and speeds.
     n: usize,
+    ns: usize,
 }
 
 impl Reactions {
     /// Derives `path` by Newton–Euler; `parameters` are the values in use (after `--set`).
     pub fn new(path: &Path, parameters: &[(String, f64)]) -> Result<Reactions, Failure> {
-        let system = crate::load_model(path)?;
-        let eq = eom_mech::newton(&system).map_err(|e| {
-            Failure::Model(format!(
-                "{}: --reactions needs the Newton–Euler derivation: {e}",
-                path.display()
-            ))
+        let eq = eom_model::derive_file(path, eom_mech::Method::Newton).map_err(|e| match e {
+            eom_model::DeriveError::Model(e) => Failure::Model(e.to_string()),
+            eom_model::DeriveError::Mech { path, source } => Failure::Model(format!(
+                "{path}: --reactions needs the Newton–Euler derivation: {source}"
+            )),
         })?;
         let sys = &eq.system;
-        let mut inputs: Vec<Symbol> = eq.coordinates();
-        inputs.extend(eq.velocities.iter().copied());
-        inputs.extend(eq.accelerations.iter().copied());
+        let mut inputs: Vec<Symbol> = eq.state.symbols();
+        inputs.extend(eq.state.speed_rates.iter().copied());
         inputs.extend(eq.inputs());
         inputs.extend(sys.parameters.iter().map(|p| p.quantity.symbol));
-        let outputs: Vec<_> = eq.reactions.iter().map(|r| r.in_accelerations).collect();
+        let outputs: Vec<_> = eq.reactions().iter().map(|r| r.in_accelerations).collect();
         let tape =
             Tape::compile(&sys.exprs, &inputs, &outputs).map_err(|e| Failure::Other(e.into()))?;
-        let names: Vec<String> = eq.reactions.iter().map(|r| r.name.clone()).collect();
+        let names: Vec<String> = eq.reactions().iter().map(|r| r.name.clone()).collect();
         let mut friction = Vec::new();
-        for (i, r) in eq.reactions.iter().enumerate() {
-            if r.component == "tangential"
-                && let Some(j) =
-                    eq.reactions.iter().position(|s| s.of == r.of && s.component == "normal")
+        for (i, r) in eq.reactions().iter().enumerate() {
+            if r.component == ReactionAxis::Tangential
+                && let Some(j) = eq
+                    .reactions()
+                    .iter()
+                    .position(|s| s.of == r.of && s.component == ReactionAxis::Normal)
             {
                 friction.push((r.of.clone(), i, j));
             }
@@ -58,28 +61,29 @@ impl Reactions {
                 parameters.iter().find(|(n, _)| *n == p.quantity.name).map_or(p.value, |x| x.1)
             })
             .collect();
-        Ok(Reactions { tape, names, friction, parameters: values, n: eq.dof() })
+        let (n, ns) = (eq.state.n_coordinates(), eq.state.n_speeds());
+        Ok(Reactions { tape, names, friction, parameters: values, n, ns })
     }
 
     /// Columns (name, values at each sample): every reaction, then `mu_<contact>`.
     pub fn columns(&self, sol: &Solution, model: &TapeModel, u: &[f64]) -> Vec<(String, Vec<f64>)> {
-        let n = self.n;
+        let (n, ns) = (self.n, self.ns);
         let mut cols: Vec<(String, Vec<f64>)> =
             self.names.iter().map(|r| (r.clone(), Vec::new())).collect();
         cols.extend(self.friction.iter().map(|(c, _, _)| (format!("mu_{c}"), Vec::new())));
-        let mut args = vec![0.0; 3 * n];
+        let mut args = vec![0.0; n + 2 * ns];
         args.extend_from_slice(u);
         args.extend_from_slice(&self.parameters);
         let mut scratch = self.tape.new_scratch();
         let mut out = vec![0.0; self.names.len()];
-        let mut qdd = vec![0.0; n];
+        let mut qdd = vec![0.0; ns];
         for k in 0..sol.len() {
             let x = sol.state(k);
             if !model.accelerations(x, u, &mut qdd) {
                 qdd.fill(f64::NAN);
             }
-            args[..2 * n].copy_from_slice(x);
-            args[2 * n..3 * n].copy_from_slice(&qdd);
+            args[..n + ns].copy_from_slice(x);
+            args[n + ns..n + 2 * ns].copy_from_slice(&qdd);
             self.tape.eval(&args, &mut scratch, &mut out);
             for (c, &v) in cols.iter_mut().zip(&out) {
                 c.1.push(v);

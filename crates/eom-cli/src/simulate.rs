@@ -7,7 +7,7 @@ use eom_sim::{Constant, Dopri5, FixedStep, Solution};
 use eom_tape::TapeModel;
 use serde_json::json;
 
-use crate::{Failure, load_model};
+use crate::Failure;
 
 #[derive(Args, Debug, Clone)]
 pub struct SimulateArgs {
@@ -123,9 +123,7 @@ fn unknown(flag: &str, what: &str, name: &str, known: &[String]) -> Failure {
 
 /// Loads, derives and simulates one model file.
 pub fn simulate_model(path: &Path, s: &Settings) -> Result<Run, Failure> {
-    let system = load_model(path)?;
-    let eq = eom_mech::lagrange(&system)
-        .map_err(|e| Failure::Model(format!("{}: {e}", path.display())))?;
+    let eq = crate::derive_model(path, eom_mech::Method::Lagrange)?;
     let mut model = TapeModel::new(&eq).map_err(|e| Failure::Other(e.into()))?;
     let sys = &eq.system;
     let parameter_names: Vec<String> =

@@ -13,12 +13,9 @@ pub enum CodegenError {
         /// Why not.
         reason: String,
     },
-    /// The model could not be loaded (the rendered diagnostics).
-    #[error("{0}")]
-    Model(String),
-    /// The model could not be derived.
-    #[error("{0}")]
-    Derive(String),
+    /// The model could not be loaded (its diagnostics) or derived.
+    #[error(transparent)]
+    Model(#[from] eom_model::DeriveError),
     /// The generated tokens did not parse as Rust (a bug in eom-codegen).
     #[error("generated code does not parse: {0}")]
     Syntax(String),

@@ -145,19 +145,29 @@ pub fn generate_str(
     path: &str,
     opts: &Options,
 ) -> Result<proc_macro2::TokenStream, CodegenError> {
-    let system =
-        eom_model::load_str(source, path).map_err(|e| CodegenError::Model(e.to_string()))?;
-    let eq =
-        eom_mech::lagrange(&system).map_err(|e| CodegenError::Derive(format!("{path}: {e}")))?;
+    let eq = eom_model::derive_str(source, path, eom_mech::Method::Lagrange)?;
     tokens(&eq, opts)
 }
 
 /// Loads a model file, derives it, and generates its module.
 pub fn generate_file(path: &Path, opts: &Options) -> Result<String, CodegenError> {
-    let system = eom_model::load_file(path).map_err(|e| CodegenError::Model(e.to_string()))?;
-    let eq = eom_mech::lagrange(&system)
-        .map_err(|e| CodegenError::Derive(format!("{}: {e}", path.display())))?;
+    let eq = eom_model::derive_file(path, eom_mech::Method::Lagrange)?;
     generate(&eq, opts)
+}
+
+/// The directories in which a relative model path is looked for from a crate: the crate's
+/// own (where its `Cargo.toml` is), then each directory above it up to the workspace root
+/// (where cargo writes `Cargo.lock` before building), nearest first. Both `build.rs`
+/// ([`build_model`] through `eom::build`) and the `model!` macro search these.
+pub fn model_dirs(manifest_dir: &Path) -> Vec<&Path> {
+    let mut dirs = Vec::new();
+    for dir in manifest_dir.ancestors() {
+        dirs.push(dir);
+        if dir.join("Cargo.lock").is_file() {
+            break;
+        }
+    }
+    dirs
 }
 
 /// For `build.rs`: generates the module of `model` into `$OUT_DIR/<name>.rs` and tells

@@ -7,8 +7,10 @@ use std::fmt::Write;
 /// Above this size the LDLᵀ solve is written with loops instead of unrolled.
 const UNROLL_MAX: usize = 16;
 
-/// Source of `fn solve<F: Float>(m: &[[F; N]; N], b: &[F; N]) -> [F; N]`.
-pub(crate) fn solve_fn(n: usize) -> String {
+/// Source of `fn solve<F: Float>(m: &[[F; N]; N], b: &[F; N]) -> [F; N]` for `n`
+/// unknowns, whose count the generated module names `size` (`N`, or `NS` for speeds other
+/// than the coordinates' rates).
+pub(crate) fn solve_fn(n: usize, size: &str) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -23,7 +25,7 @@ pub(crate) fn solve_fn(n: usize) -> String {
     );
     let _ = writeln!(
         out,
-        "#[inline(always)]\n#[allow(clippy::many_single_char_names)]\nfn solve<F: Float>(m: &[[F; N]; N], b: &[F; N]) -> [F; N] {{"
+        "#[inline(always)]\n#[allow(clippy::many_single_char_names)]\nfn solve<F: Float>(m: &[[F; {size}]; {size}], b: &[F; {size}]) -> [F; {size}] {{"
     );
     match n {
         1 => out.push_str("[b[0] / m[0][0]]\n"),
@@ -62,8 +64,9 @@ pub(crate) fn solve_fn(n: usize) -> String {
         _ if n > UNROLL_MAX => {
             // M = L D Lᵀ with L unit lower triangular, in loops: unrolled, the solve would
             // be O(N³) lines of source.
+            // Named by the module's size constant (`N` or `NS`).
             out.push_str(
-                "let mut l = [[F::zero(); N]; N];
+                &"let mut l = [[F::zero(); N]; N];
 let mut w = [[F::zero(); N]; N];
 let mut r = [F::zero(); N];
 for j in 0..N {
@@ -99,7 +102,8 @@ for i in (0..N).rev() {
     x[i] = xi;
 }
 x
-",
+"
+                .replace('N', size),
             );
         }
         _ => {

@@ -1,13 +1,15 @@
-//! Exact linearization of `M(q) q̈ = F(q, q̇, u)` at an operating point (feature
+//! Exact linearization of `M(q) u̇ = F(q, u, t)` at an operating point (feature
 //! `symbolic`).
 //!
-//! The state is `x = [q, q̇]` and `ẋ = f(x, u) = [q̇, M⁻¹F]`, so
+//! The state is the equations' [`State`](eom_mech::State) `x = [q, u]` and
+//! `ẋ = f(x, u) = [k(q, u), M⁻¹F]`, with the kinematic equations `q̇ = k(q, u)`; where the
+//! speeds are the coordinates' rates, `k = u`:
 //!
 //! ```text
-//! A = [ 0            I           ]      B = [ 0         ]
-//!     [ ∂q̈/∂q        ∂q̈/∂q̇       ]          [ M⁻¹ ∂F/∂u ]
+//! A = [ ∂k/∂q        ∂k/∂u       ]      B = [ 0         ]
+//!     [ ∂u̇/∂q        ∂u̇/∂u       ]          [ M⁻¹ ∂F/∂u ]
 //!
-//! ∂q̈/∂s = M⁻¹ (∂F/∂s − (∂M/∂s) q̈)      (M depends on q only)
+//! ∂u̇/∂s = M⁻¹ (∂F/∂s − (∂M/∂s) u̇)      (M depends on q only)
 //! ```
 //!
 //! The derivatives `∂F/∂q`, `∂F/∂q̇`, `∂F/∂u` and `∂M/∂q` are exact (symbolic, then the
@@ -25,12 +27,12 @@ use nalgebra::{DMatrix, SVD};
 use crate::{ControlError, LinearSystem};
 
 /// Where to linearize: exact values (numbers, or expressions of the parameters) of every
-/// coordinate, velocity and input, as expressions in the system's store.
+/// coordinate, speed and input, as expressions in the system's store.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct OperatingPoint {
     /// `q₀`, in coordinate order.
     pub q: Vec<Id>,
-    /// `q̇₀`.
+    /// The speeds `u₀` (`q̇₀` where the speeds are the coordinates' rates).
     pub qd: Vec<Id>,
     /// `u₀`, in input order.
     pub u: Vec<Id>,
@@ -40,8 +42,8 @@ impl OperatingPoint {
     /// Everything zero: the upright equilibrium of a pendulum measured from the vertical.
     pub fn zero(eq: &Equations) -> OperatingPoint {
         let z = eq.system.exprs.zero();
-        let n = eq.dof();
-        OperatingPoint { q: vec![z; n], qd: vec![z; n], u: vec![z; eq.system.inputs.len()] }
+        let (n, ns) = (eq.state.n_coordinates(), eq.state.n_speeds());
+        OperatingPoint { q: vec![z; n], qd: vec![z; ns], u: vec![z; eq.system.inputs.len()] }
     }
 
     /// The point with these values, each as the exact decimal that prints as the `f64`
@@ -52,7 +54,11 @@ impl OperatingPoint {
         qd: &[f64],
         u: &[f64],
     ) -> Option<OperatingPoint> {
-        if q.len() != eq.dof() || qd.len() != eq.dof() || u.len() != eq.system.inputs.len() {
+        let state = &eq.state;
+        if q.len() != state.n_coordinates()
+            || qd.len() != state.n_speeds()
+            || u.len() != eq.system.inputs.len()
+        {
             return None;
         }
         let ex = &mut eq.system.exprs;
@@ -64,11 +70,8 @@ impl OperatingPoint {
     pub fn describe(&self, eq: &Equations) -> String {
         let ex = &eq.system.exprs;
         let mut parts = Vec::new();
-        for (c, &v) in eq.system.coordinates.iter().zip(&self.q) {
-            parts.push(format!("{} = {}", c.name, ex.to_text(v)));
-        }
-        for (c, &v) in eq.system.coordinates.iter().zip(&self.qd) {
-            parts.push(format!("{}_dot = {}", c.name, ex.to_text(v)));
+        for (name, &v) in eq.state.names(ex).iter().zip(self.q.iter().chain(&self.qd)) {
+            parts.push(format!("{name} = {}", ex.to_text(v)));
         }
         for (c, &v) in eq.system.inputs.iter().zip(&self.u) {
             parts.push(format!("{} = {}", c.name, ex.to_text(v)));
@@ -89,11 +92,10 @@ pub fn exact_number(ex: &mut Exprs, v: f64) -> Option<Id> {
     Some(if v < 0.0 { ex.neg(id) } else { id })
 }
 
-/// The names of the states, as in the simulation CSV: the coordinates, then
-/// `<coordinate>_dot`.
+/// The names of the states, as in the simulation CSV: the coordinates, then the speeds
+/// (`<coordinate>_dot` for a coordinate's rate).
 pub fn state_names(eq: &Equations) -> Vec<String> {
-    let cs = &eq.system.coordinates;
-    cs.iter().map(|c| c.name.clone()).chain(cs.iter().map(|c| format!("{}_dot", c.name))).collect()
+    eq.state.names(&eq.system.exprs)
 }
 
 /// The names of the inputs.
@@ -127,6 +129,20 @@ pub struct Jacobians {
     pub df_du: Vec<Vec<Id>>,
     /// `∂Mᵢⱼ/∂q_k` as `dm_dq[k][i][j]`.
     pub dm_dq: Vec<Vec<Vec<Id>>>,
+    /// The kinematic equations at the point, `q̇₀ = k(q₀, u₀)`, and their derivatives
+    /// `∂k/∂q`, `∂k/∂u`; `None` where they are `q̇ = u`.
+    pub kinematic: Option<Kinematic>,
+}
+
+/// The kinematic equations `q̇ = k(q, u)` at an operating point, where they are not `q̇ = u`.
+#[derive(Debug, Clone)]
+pub struct Kinematic {
+    /// `q̇₀`.
+    pub rates: Vec<Id>,
+    /// `∂kᵢ/∂qⱼ`.
+    pub dk_dq: Vec<Vec<Id>>,
+    /// `∂kᵢ/∂uⱼ`.
+    pub dk_du: Vec<Vec<Id>>,
 }
 
 /// `A` and `B` as expressions: `M⁻¹ = adj(M) / det M` at an equilibrium.
@@ -145,7 +161,9 @@ pub fn jacobians(eq: &mut Equations, point: &OperatingPoint) -> Jacobians {
     let n = eq.dof();
     let coords = eq.coordinates();
     let inputs = eq.inputs();
-    let vels = eq.velocities.clone();
+    let vels = eq.state.speeds.clone();
+    let identity = eq.state.identity_kinematics(&eq.system.exprs);
+    let kinematic_syms = eq.state.kinematic.clone();
     let ex = &mut eq.system.exprs;
     let mut map: HashMap<Id, Id> = HashMap::new();
     for (s, &v) in coords.iter().zip(&point.q).chain(vels.iter().zip(&point.qd)) {
@@ -177,8 +195,19 @@ pub fn jacobians(eq: &mut Equations, point: &OperatingPoint) -> Jacobians {
     let mass_matrix =
         mass.iter().map(|row| row.iter().map(|&m| at(ex, m)).collect::<Vec<_>>()).collect();
     let forcing = forcing_syms.iter().map(|&f| at(ex, f)).collect();
+    let kinematic = (!identity).then(|| Kinematic {
+        rates: kinematic_syms.iter().map(|&k| at(ex, k)).collect(),
+        dk_dq: kinematic_syms
+            .iter()
+            .map(|&k| coords.iter().map(|&s| d(ex, k, s)).collect())
+            .collect(),
+        dk_du: kinematic_syms
+            .iter()
+            .map(|&k| vels.iter().map(|&s| d(ex, k, s)).collect())
+            .collect(),
+    });
     debug_assert_eq!(point.q.len(), n);
-    Jacobians { point: point.clone(), mass_matrix, forcing, df_dq, df_dqd, df_du, dm_dq }
+    Jacobians { point: point.clone(), mass_matrix, forcing, df_dq, df_dqd, df_du, dm_dq, kinematic }
 }
 
 fn eval_matrix(
@@ -193,10 +222,15 @@ fn eval_matrix(
 }
 
 impl Jacobians {
-    /// Whether the point is an equilibrium exactly: `q̇₀ = 0` and `F(q₀, 0, u₀) = 0`,
+    /// Whether the point is an equilibrium exactly: `q̇₀ = 0` and `F(q₀, u₀) = 0`,
     /// canonically zero for every value of the parameters.
     pub fn is_exact_equilibrium(&self, ex: &Exprs) -> bool {
-        self.point.qd.iter().chain(&self.forcing).all(|&e| ex.is_zero(e))
+        self.rates().iter().chain(&self.forcing).all(|&e| ex.is_zero(e))
+    }
+
+    /// `q̇₀`: the speeds, where they are the coordinates' rates.
+    fn rates(&self) -> &[Id] {
+        self.kinematic.as_ref().map_or(&self.point.qd, |k| &k.rates)
     }
 
     /// `A`, `B` and `ẋ` at the point with the parameters' `values`: the derivatives
@@ -207,14 +241,15 @@ impl Jacobians {
         values: &dyn Fn(Symbol) -> Option<f64>,
     ) -> Result<Linearization, ControlError> {
         let ex = &eq.system.exprs;
-        let n = self.mass_matrix.len();
+        let ns = self.mass_matrix.len();
+        let n = self.point.q.len();
         let m = eq.system.inputs.len();
-        let mass = eval_matrix(ex, &self.mass_matrix, n, values)?;
-        let f = eval_matrix(ex, std::slice::from_ref(&self.forcing), n, values)?.transpose();
+        let mass = eval_matrix(ex, &self.mass_matrix, ns, values)?;
+        let f = eval_matrix(ex, std::slice::from_ref(&self.forcing), ns, values)?.transpose();
         let df_dq = eval_matrix(ex, &self.df_dq, n, values)?;
-        let df_dqd = eval_matrix(ex, &self.df_dqd, n, values)?;
+        let df_dqd = eval_matrix(ex, &self.df_dqd, ns, values)?;
         let df_du = eval_matrix(ex, &self.df_du, m, values)?;
-        let qd = eval_matrix(ex, std::slice::from_ref(&self.point.qd), n, values)?;
+        let qd = eval_matrix(ex, std::slice::from_ref(&self.rates().to_vec()), n, values)?;
         let lu = mass.clone().lu();
         let singular = || {
             ControlError::Evaluation("the mass matrix is singular at the operating point".into())
@@ -223,21 +258,27 @@ impl Jacobians {
         // ∂F/∂q − (∂M/∂q_k) q̈₀ in column k.
         let mut stiff = df_dq.clone();
         for (k, dm) in self.dm_dq.iter().enumerate() {
-            let dm = eval_matrix(ex, dm, n, values)?;
+            let dm = eval_matrix(ex, dm, ns, values)?;
             let col = &dm * &qdd;
-            for i in 0..n {
+            for i in 0..ns {
                 stiff[(i, k)] -= col[i];
             }
         }
         let lower_q = lu.solve(&stiff).ok_or_else(singular)?;
         let lower_qd = lu.solve(&df_dqd).ok_or_else(singular)?;
         let lower_u = lu.solve(&df_du).ok_or_else(singular)?;
-        let mut a = DMatrix::zeros(2 * n, 2 * n);
-        a.view_mut((0, n), (n, n)).fill_with_identity();
-        a.view_mut((n, 0), (n, n)).copy_from(&lower_q);
-        a.view_mut((n, n), (n, n)).copy_from(&lower_qd);
-        let mut b = DMatrix::zeros(2 * n, m);
-        b.view_mut((n, 0), (n, m)).copy_from(&lower_u);
+        let mut a = DMatrix::zeros(n + ns, n + ns);
+        match &self.kinematic {
+            None => a.view_mut((0, n), (n, ns)).fill_with_identity(),
+            Some(k) => {
+                a.view_mut((0, 0), (n, n)).copy_from(&eval_matrix(ex, &k.dk_dq, n, values)?);
+                a.view_mut((0, n), (n, ns)).copy_from(&eval_matrix(ex, &k.dk_du, ns, values)?);
+            }
+        }
+        a.view_mut((n, 0), (ns, n)).copy_from(&lower_q);
+        a.view_mut((n, n), (ns, ns)).copy_from(&lower_qd);
+        let mut b = DMatrix::zeros(n + ns, m);
+        b.view_mut((n, 0), (ns, m)).copy_from(&lower_u);
         let mut rhs: Vec<f64> = qd.iter().copied().collect();
         rhs.extend(qdd.iter().copied());
         if rhs.iter().chain(a.iter()).chain(b.iter()).any(|v| !v.is_finite()) {
@@ -249,6 +290,8 @@ impl Jacobians {
         let system = LinearSystem::new(a, b, state_names(eq), input_names(eq))?;
         Ok(Linearization {
             system,
+            rate_names: eq.state.rate_names(ex),
+            coordinates: n,
             rhs,
             tolerance: 1e-9 * scale,
             exact_equilibrium: self.is_exact_equilibrium(ex),
@@ -256,11 +299,12 @@ impl Jacobians {
     }
 
     /// `A` and `B` as expressions of the parameters, for up to [`CRAMER_MAX`] coordinates
-    /// at an exact equilibrium (`None` otherwise): `M⁻¹ = adj(M)/det M` applied to `∂F/∂q`,
-    /// `∂F/∂q̇` and `∂F/∂u`, each entry a canonical numerator over `det M`.
+    /// whose rates are the speeds, at an exact equilibrium (`None` otherwise):
+    /// `M⁻¹ = adj(M)/det M` applied to `∂F/∂q`, `∂F/∂q̇` and `∂F/∂u`, each entry a
+    /// canonical numerator over `det M`.
     pub fn state_space(&self, ex: &mut Exprs) -> Option<SymbolicStateSpace> {
         let n = self.mass_matrix.len();
-        if n == 0 || n > CRAMER_MAX || !self.is_exact_equilibrium(ex) {
+        if n == 0 || n > CRAMER_MAX || self.kinematic.is_some() || !self.is_exact_equilibrium(ex) {
             return None;
         }
         let det = determinant(ex, &self.mass_matrix);
@@ -343,6 +387,10 @@ fn adjugate(ex: &mut Exprs, m: &[Vec<Id>]) -> Vec<Vec<Id>> {
 pub struct Linearization {
     /// `A`, `B` and the names.
     pub system: LinearSystem,
+    /// The names of `ẋ`'s entries (`x_dot`, …, `x_ddot`, …), for messages.
+    pub rate_names: Vec<String>,
+    /// How many of them are the coordinates' rates (the first ones).
+    pub coordinates: usize,
     /// `ẋ = [q̇₀, q̈₀]` at the point (zero at an equilibrium).
     pub rhs: Vec<f64>,
     /// `|ẋᵢ|` up to this counts as zero: `10⁻⁹ · max(1, max |Aᵢⱼ|)`.
@@ -363,19 +411,15 @@ impl Linearization {
         if self.is_equilibrium() {
             return Ok(());
         }
-        let names = &self.system.state_names;
-        let n = names.len() / 2;
-        let off = |range: std::ops::Range<usize>, suffix: &str| -> Vec<String> {
+        let (names, n) = (&self.rate_names, self.coordinates);
+        let off = |range: std::ops::Range<usize>| -> Vec<String> {
             range
                 .filter(|&i| self.rhs[i].abs() > self.tolerance)
-                .map(|i| {
-                    let name = if i < n { names[i + n].clone() } else { names[i - n].clone() };
-                    format!("{name}{suffix} = {:.6}", self.rhs[i])
-                })
+                .map(|i| format!("{} = {:.6}", names[i], self.rhs[i]))
                 .collect()
         };
-        let vel = off(0..n, "");
-        let acc = off(n..2 * n, "_ddot");
+        let vel = off(0..n);
+        let acc = off(n..names.len());
         let mut detail = Vec::new();
         if !vel.is_empty() {
             detail.push(format!("the velocities do not vanish ({})", vel.join(", ")));
@@ -426,7 +470,7 @@ pub fn find_equilibrium(
     }
     let coords = eq.coordinates();
     let inputs = eq.inputs();
-    let vels = eq.velocities.clone();
+    let vels = eq.state.speeds.clone();
     let forcing = eq.forcing.clone();
     let ex = &mut eq.system.exprs;
     let jac: Vec<Id> = forcing

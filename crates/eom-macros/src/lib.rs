@@ -64,13 +64,16 @@ pub fn model(input: TokenStream) -> TokenStream {
 /// malformed model, its diagnostics (`file:line:column: error: …`, the line, a caret, a
 /// hint) under one heading.
 fn generate(text: &str, rel: &str) -> Result<proc_macro2::TokenStream, String> {
-    let system = eom_model::load_str(text, rel).map_err(|e| {
-        let n = e.diagnostics.len();
-        let problems = if n == 1 { "1 problem".to_string() } else { format!("{n} problems") };
-        format!("the model file `{rel}` has {problems}:\n{e}")
+    let eq = eom_model::derive_str(text, rel, eom_mech::Method::Lagrange).map_err(|e| match e {
+        eom_model::DeriveError::Model(e) => {
+            let n = e.diagnostics.len();
+            let problems = if n == 1 { "1 problem".to_string() } else { format!("{n} problems") };
+            format!("the model file `{rel}` has {problems}:\n{e}")
+        }
+        eom_model::DeriveError::Mech { source, .. } => {
+            format!("the equations of motion of `{rel}` cannot be derived: {source}")
+        }
     })?;
-    let eq = eom_mech::lagrange(&system)
-        .map_err(|e| format!("the equations of motion of `{rel}` cannot be derived: {e}"))?;
     // The options of `eom::build::options()`: the code needs only the `eom` dependency.
     let opts = eom_codegen::Options::default()
         .with_dynamics("::eom::Dynamics")
@@ -89,16 +92,9 @@ fn resolve(
     if given.is_absolute() {
         return Ok(given.to_path_buf());
     }
-    let mut dirs: Vec<PathBuf> = Vec::new();
-    if let Some(manifest_dir) = manifest_dir {
-        for dir in manifest_dir.ancestors() {
-            dirs.push(dir.to_path_buf());
-            // The workspace root: cargo writes `Cargo.lock` there before compiling.
-            if dir.join("Cargo.lock").is_file() {
-                break;
-            }
-        }
-    }
+    let mut dirs: Vec<PathBuf> = manifest_dir
+        .map(|m| eom_codegen::model_dirs(m).into_iter().map(Path::to_path_buf).collect())
+        .unwrap_or_default();
     if let Some(dir) = source_file.and_then(Path::parent) {
         // `local_file` may be relative to the directory rustc runs in.
         dirs.push(std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf()));

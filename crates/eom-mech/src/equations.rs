@@ -1,9 +1,11 @@
-//! The hinge of the pipeline: the equations of motion `M(q) q̈ = F(q, q̇, u)`, with the
-//! record of how they were derived. Every consumer reads this; nothing downstream derives.
+//! The hinge of the pipeline: the equations of motion `M(q) u̇ = F(q, u, t)` over a
+//! [`State`], with the record of how they were derived. Every consumer reads this; nothing
+//! downstream derives.
 
 use eom_sym::{Id, Symbol};
 
-use crate::System;
+use crate::newton::{NewtonTerms, Reaction};
+use crate::{State, System};
 
 /// Which method produced a set of equations.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -25,20 +27,16 @@ impl Method {
     }
 }
 
-/// The equations of motion `M(q) q̈ = F(q, q̇, u)` of a system.
+/// The equations of motion `M(q) u̇ = F(q, u, t)` of a system, over its [`State`].
 #[derive(Clone, Debug)]
 pub struct Equations {
     /// The system, whose store holds every expression below.
     pub system: System,
-    /// How the equations were derived.
-    pub method: Method,
-    /// `q̇`, in coordinate order.
-    pub velocities: Vec<Symbol>,
-    /// `q̈`, in coordinate order.
-    pub accelerations: Vec<Symbol>,
-    /// The mass matrix `M(q)`, symmetric, rows and columns in coordinate order.
+    /// The state: coordinates, speeds, their rates, the kinematic equations.
+    pub state: State,
+    /// The mass matrix `M(q)`, symmetric, rows and columns in the order of the speeds.
     pub mass_matrix: Vec<Vec<Id>>,
-    /// The forcing `F(q, q̇, u)`.
+    /// The forcing `F(q, u, t)`.
     pub forcing: Vec<Id>,
     /// `B = ∂F/∂u` where `F` is affine in the inputs (`None` otherwise).
     pub input_matrix: Option<Vec<Vec<Id>>>,
@@ -50,17 +48,63 @@ pub struct Equations {
     pub dissipation: Id,
     /// Generalized forces `Q`, one per coordinate (dampers included).
     pub generalized_forces: Vec<Id>,
-    /// The reaction forces of the joints and contacts, solved (Newton–Euler; empty for
-    /// Lagrange, whose equations never contain them).
-    pub reactions: Vec<Reaction>,
-    /// Every step of the derivation, for reports.
+    /// Each body's kinematics and energies (every method computes them).
+    pub bodies: Vec<BodyTerms>,
+    /// Each load's virtual work (every method computes it).
+    pub loads: Vec<LoadTerms>,
+    /// The steps particular to the method that derived the equations.
     pub derivation: Derivation,
 }
 
+/// The steps of a derivation that are particular to its method, every expression in
+/// canonical form.
+#[derive(Clone, Debug)]
+pub enum Derivation {
+    /// Lagrange's equation (9), its terms per coordinate.
+    Lagrange(Vec<LagrangeTerms>),
+    /// Newton–Euler: the free bodies, the reactions and their elimination.
+    Newton(Box<NewtonTerms>),
+}
+
 impl Equations {
+    /// How the equations were derived.
+    pub fn method(&self) -> Method {
+        match self.derivation {
+            Derivation::Lagrange(_) => Method::Lagrange,
+            Derivation::Newton(_) => Method::Newton,
+        }
+    }
+
+    /// The terms of Lagrange's equation per coordinate, if Lagrange derived these.
+    pub fn lagrange_terms(&self) -> Option<&[LagrangeTerms]> {
+        match &self.derivation {
+            Derivation::Lagrange(terms) => Some(terms),
+            _ => None,
+        }
+    }
+
+    /// The Newton–Euler record, if Newton–Euler derived these.
+    pub fn newton_terms(&self) -> Option<&NewtonTerms> {
+        match &self.derivation {
+            Derivation::Newton(terms) => Some(terms),
+            _ => None,
+        }
+    }
+
+    /// The reactions of the joints and contacts, solved (Newton–Euler; none for Lagrange,
+    /// whose equations never contain them).
+    pub fn reactions(&self) -> &[Reaction] {
+        self.newton_terms().map_or(&[], |n| &n.reactions)
+    }
+
+    /// The reaction of that name.
+    pub fn reaction(&self, name: &str) -> Option<&Reaction> {
+        self.reactions().iter().find(|r| r.name == name)
+    }
+
     /// The coordinates' symbols, in order.
     pub fn coordinates(&self) -> Vec<Symbol> {
-        self.system.coordinates.iter().map(|c| c.symbol).collect()
+        self.state.coordinates.clone()
     }
 
     /// The inputs' symbols, in order.
@@ -70,169 +114,8 @@ impl Equations {
 
     /// Number of coordinates.
     pub fn dof(&self) -> usize {
-        self.system.coordinates.len()
+        self.state.n_coordinates()
     }
-
-    /// The reaction of that name.
-    pub fn reaction(&self, name: &str) -> Option<&Reaction> {
-        self.reactions.iter().find(|r| r.name == name)
-    }
-}
-
-/// A reaction force component of a joint or contact, an unknown of Newton–Euler, solved.
-#[derive(Clone, Debug)]
-pub struct Reaction {
-    /// Its name, e.g. `F_x`.
-    pub name: String,
-    /// Its symbol in the store (a plain symbol).
-    pub symbol: Symbol,
-    /// The joint or contact it belongs to.
-    pub of: String,
-    /// Which component: `x`, `y` (joints), `tangential`, `normal` (contacts).
-    pub component: &'static str,
-    /// Whether the force component is minus the unknown (`"-F_x"` in the model).
-    pub negated: bool,
-    /// The reaction in terms of `q̈`, `q̇`, `q` and `u`, from the free-body equations.
-    pub in_accelerations: Id,
-    /// The reaction in terms of `q`, `q̇` and `u` alone, `q̈ = M⁻¹F` substituted by
-    /// Cramer's rule; `None` for more than [`CRAMER_MAX`] coordinates.
-    pub value: Option<Id>,
-    /// `det M` times the reaction: `value` is `numerator / det M` (Cramer's rule).
-    pub numerator: Option<Id>,
-}
-
-/// The largest number of coordinates for which reactions are given in terms of `q`, `q̇`
-/// and `u` (Cramer's rule on `M q̈ = F`); above it they stay in terms of `q̈`.
-pub const CRAMER_MAX: usize = 3;
-
-/// Which component of a body's balance a free-body equation is.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum Axis {
-    /// `m ẍ = ΣF_x`.
-    X,
-    /// `m ÿ = ΣF_y`.
-    Y,
-    /// `Θ θ̈ = ΣM` about the centre of mass.
-    Rotation,
-}
-
-/// A force on a free body, with its moment about the body's centre of mass.
-#[derive(Clone, Debug)]
-pub struct BodyForce {
-    /// Where it comes from: `gravity`, a load's name, a joint's or contact's name.
-    pub source: String,
-    /// Whether it is a reaction (of a joint or contact).
-    pub reaction: bool,
-    /// The force `[F_x, F_y]`.
-    pub force: [Id; 2],
-    /// Its point of application (`None`: the centre of mass).
-    pub point: Option<[Id; 2]>,
-    /// `(p − r) × F` about the centre of mass (zero for a point mass).
-    pub moment: Id,
-}
-
-/// One body cut free: its accelerations and every force and torque on it.
-#[derive(Clone, Debug)]
-pub struct FreeBody {
-    /// The body's name.
-    pub body: String,
-    /// Mass.
-    pub mass: Id,
-    /// Moment of inertia (`None` for a point mass or a body without inertia).
-    pub inertia: Option<Id>,
-    /// `r̈`, the second time derivative of the centre-of-mass position.
-    pub acceleration: [Id; 2],
-    /// `θ̈`, if the body has an angle.
-    pub angular_acceleration: Option<Id>,
-    /// Forces, gravity first, then loads, then reactions.
-    pub forces: Vec<BodyForce>,
-    /// Torques: `(source, torque)`.
-    pub torques: Vec<(String, Id)>,
-}
-
-/// One free-body equation `lhs = rhs` (the paper's eq. 5 and 6).
-#[derive(Clone, Debug)]
-pub struct FreeBodyEquation {
-    /// Index into [`NewtonTerms::free_bodies`].
-    pub body: usize,
-    /// Which balance.
-    pub axis: Axis,
-    /// `m r̈` or `Θ θ̈`, in terms of `q̈`.
-    pub lhs: Id,
-    /// The sum of forces or moments, reactions as unknowns.
-    pub rhs: Id,
-}
-
-/// A reaction solved from one free-body equation and substituted into the others.
-#[derive(Clone, Debug)]
-pub struct Substitution {
-    /// Index into [`Equations::reactions`].
-    pub reaction: usize,
-    /// Index into [`NewtonTerms::equations`]: the equation it was solved from.
-    pub equation: usize,
-    /// The coefficient divided by (a number where possible).
-    pub pivot: Id,
-    /// The reaction from that equation as written, other reactions kept.
-    pub as_written: Id,
-}
-
-/// A free-body equation left after the reactions are eliminated (the paper's 7 and 8).
-#[derive(Clone, Debug)]
-pub struct ReducedEquation {
-    /// Index into [`NewtonTerms::equations`].
-    pub equation: usize,
-    /// Its right-hand side with every reaction substituted.
-    pub rhs: Id,
-}
-
-/// A kinematic check of a joint, contact or force: the velocity of its point.
-#[derive(Clone, Debug)]
-pub struct PointCheck {
-    /// The joint, contact or load.
-    pub of: String,
-    /// `joint`, `rolling contact`, `sliding contact` or `force`.
-    pub kind: &'static str,
-    /// The point.
-    pub point: [Id; 2],
-    /// `d/dt` of the point.
-    pub point_velocity: [Id; 2],
-    /// The velocity of the material point there, per body (`ground`: zero).
-    pub body_velocities: Vec<(String, [Id; 2])>,
-}
-
-/// What rolling without slip needs of a contact's friction.
-#[derive(Clone, Debug)]
-pub struct FrictionCheck {
-    /// The contact.
-    pub contact: String,
-    /// The tangential force on the body.
-    pub tangential: Id,
-    /// The normal force on the body (rolling needs it positive).
-    pub normal: Id,
-    /// `|F_T| / F_N`: the static friction coefficient rolling needs at least.
-    pub ratio: Id,
-    /// Whether the expressions are in terms of `q̈` (more than [`CRAMER_MAX`] coordinates)
-    /// rather than `q`, `q̇` and `u` alone.
-    pub in_accelerations: bool,
-}
-
-/// The steps of a Newton–Euler derivation.
-#[derive(Clone, Debug, Default)]
-pub struct NewtonTerms {
-    /// Every body cut free.
-    pub free_bodies: Vec<FreeBody>,
-    /// The free-body equations, per body `x`, `y`, rotation (eq. 5, 6).
-    pub equations: Vec<FreeBodyEquation>,
-    /// The kinematic checks of joints, contacts and forces.
-    pub checks: Vec<PointCheck>,
-    /// The reactions eliminated, in order.
-    pub substitutions: Vec<Substitution>,
-    /// The equations left, simplest first (eq. 7, 8).
-    pub reduced: Vec<ReducedEquation>,
-    /// `det M`, the denominator of Cramer's rule (`None` above [`CRAMER_MAX`] coordinates).
-    pub determinant: Option<Id>,
-    /// Per rolling contact.
-    pub friction: Vec<FrictionCheck>,
 }
 
 /// A body's kinematics and energies.
@@ -274,6 +157,41 @@ pub struct BodyTorque {
     pub angle: Id,
 }
 
+/// What a load is, as a report names it.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum LoadClass {
+    /// A force at a point.
+    Force,
+    /// A torque on one body.
+    Torque,
+    /// A torque on one body and its reaction on another.
+    Motor,
+    /// A torque as the force couple of eq. (13).
+    Couple,
+    /// A spring.
+    Spring,
+    /// A damper.
+    Damper,
+    /// A generalized force given per coordinate.
+    Generalized,
+}
+
+impl LoadClass {
+    /// In words: `force`, `torque`, `motor`, `couple`, `spring`, `damper`,
+    /// `generalized force`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LoadClass::Force => "force",
+            LoadClass::Torque => "torque",
+            LoadClass::Motor => "motor",
+            LoadClass::Couple => "couple",
+            LoadClass::Spring => "spring",
+            LoadClass::Damper => "damper",
+            LoadClass::Generalized => "generalized force",
+        }
+    }
+}
+
 /// A load's contribution, with the intermediate quantities a report shows.
 #[derive(Clone, Debug)]
 pub struct LoadTerms {
@@ -281,8 +199,8 @@ pub struct LoadTerms {
     pub name: String,
     /// Its description from the model (may be empty).
     pub description: String,
-    /// What kind of load it is, in words (`"torque"`, `"couple"`, …).
-    pub kind: &'static str,
+    /// What kind of load it is.
+    pub class: LoadClass,
     /// Forces at points (a force, or the two forces of a couple, eq. 13).
     pub forces: Vec<PointForce>,
     /// Torques on bodies (a torque, and its reaction).
@@ -308,17 +226,4 @@ pub struct LagrangeTerms {
     pub dpi_dq: Id,
     /// `Qᵢ`.
     pub generalized_force: Id,
-}
-
-/// The record of a derivation, every expression in canonical form.
-#[derive(Clone, Debug, Default)]
-pub struct Derivation {
-    /// Per body.
-    pub bodies: Vec<BodyTerms>,
-    /// Per load.
-    pub loads: Vec<LoadTerms>,
-    /// Per coordinate (Lagrange).
-    pub lagrange: Vec<LagrangeTerms>,
-    /// The free bodies, reactions and their elimination (Newton–Euler).
-    pub newton: Option<NewtonTerms>,
 }

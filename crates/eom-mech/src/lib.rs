@@ -50,21 +50,32 @@
 
 pub mod chain;
 mod check;
+mod compare;
+mod energy;
 mod equations;
 mod error;
 mod inertial;
+mod kinematics;
 mod lagrange;
 mod newton;
+mod skeleton;
+mod state;
 mod system;
+mod virtual_work;
 
+pub use compare::{Agreement, compare};
 pub use equations::{
-    Axis, BodyForce, BodyTerms, BodyTorque, CRAMER_MAX, Derivation, Equations, FreeBody,
-    FreeBodyEquation, FrictionCheck, LagrangeTerms, LoadTerms, Method, NewtonTerms, PointCheck,
-    PointForce, Reaction, ReducedEquation, Substitution,
+    BodyTerms, BodyTorque, Derivation, Equations, LagrangeTerms, LoadClass, LoadTerms, Method,
+    PointForce,
 };
 pub use error::MechError;
+pub use kinematics::{CheckKind, Constraint, PointCheck, check_constraints};
 pub use lagrange::lagrange;
-pub use newton::{Agreement, Constraint, check_constraints, compare, newton};
+pub use newton::{
+    Axis, BodyForce, CRAMER_MAX, ForceOrigin, FreeBody, FreeBodyEquation, FrictionCheck,
+    NewtonTerms, Reaction, ReactionAxis, ReducedEquation, Substitution, newton,
+};
+pub use state::{Block, State};
 pub use system::{
     Body, Contact, ContactKind, Definition, Joint, JointKind, Load, LoadKind, Parameter, Quantity,
     ReactionComponent, System, default_reactions,

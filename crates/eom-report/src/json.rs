@@ -19,7 +19,7 @@ pub fn json(eq: &Equations) -> Value {
     let mut out = json!({
         "model": sys.name,
         "title": sys.title,
-        "method": eq.method.name(),
+        "method": eq.method().name(),
         "coordinates": sys.coordinates.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
         "inputs": sys.inputs.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
         "parameters": parameters,
@@ -31,9 +31,9 @@ pub fn json(eq: &Equations) -> Value {
         "dissipation": s(eq.dissipation),
         "generalized_forces": eq.generalized_forces.iter().map(|&q| s(q)).collect::<Vec<_>>(),
     });
-    if let Some(nt) = &eq.derivation.newton {
+    if let Some(nt) = eq.newton_terms() {
         let mut reactions = Map::new();
-        for r in &eq.reactions {
+        for r in eq.reactions() {
             reactions.insert(r.name.clone(), s(r.value.unwrap_or(r.in_accelerations)));
         }
         let mut friction = Map::new();

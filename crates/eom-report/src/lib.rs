@@ -19,7 +19,7 @@ pub use json::{json, json_both};
 use eom_mech::{Agreement, Equations, Method};
 
 fn document(eq: &Equations) -> doc::Document {
-    match eq.method {
+    match eq.method() {
         Method::Lagrange => steps::lagrange_document(eq),
         Method::Newton => newton::newton_document(eq),
     }
@@ -29,7 +29,7 @@ fn document(eq: &Equations) -> doc::Document {
 /// reactions and what rolling needs of friction.
 pub fn text(eq: &Equations) -> String {
     let mut out = text::text(eq);
-    if eq.method == Method::Newton {
+    if eq.method() == Method::Newton {
         // After the title line: how the equations were derived.
         let at = out.find('\n').map_or(out.len(), |k| k + 1);
         out.insert_str(at, "# by Newton–Euler: free bodies, reactions eliminated\n");

@@ -2,7 +2,7 @@
 //! free bodies and their equations (5), (6), the reactions substituted, the equations left
 //! (7), (8); then `M` and `F`, the reactions, and what rolling needs of friction.
 
-use eom_mech::{Agreement, Axis, Equations, FreeBody, NewtonTerms};
+use eom_mech::{Agreement, Axis, Equations, ForceOrigin, FreeBody, NewtonTerms};
 use eom_sym::{Exprs, Id, Node};
 
 use crate::doc::{Block, Document};
@@ -45,7 +45,7 @@ fn labels(eq: &Equations, fb: &FreeBody, body: usize) -> [(String, bool); 3] {
         if let Some(s) = ex.as_sym(e)
             && let Some(i) = sys.coordinates.iter().position(|c| c.symbol == s)
         {
-            return (ex.symbol_latex(eq.accelerations[i]), false);
+            return (ex.symbol_latex(eq.state.speed_rates[i]), false);
         }
         if let Some(d) = sys.definitions.iter().find(|d| d.value == e) {
             return (format!("\\ddot{{{}}}", eom_sym::name_to_latex(&d.name)), true);
@@ -104,7 +104,7 @@ pub(crate) fn newton_document(eq: &Equations) -> Document {
     let q: Vec<String> =
         sys.coordinates.iter().map(|c| format!("${}$", ex.symbol_latex(c.symbol))).collect();
     let unknowns: Vec<String> =
-        eq.reactions.iter().map(|r| format!("${}$", eom_sym::name_to_latex(&r.name))).collect();
+        eq.reactions().iter().map(|r| format!("${}$", eom_sym::name_to_latex(&r.name))).collect();
     d.para(format!(
         "Derivation by Newton–Euler (free bodies): every body is cut free and its joints and contacts are replaced by their reaction forces {}, unknowns of the free-body equations $m\\, \\ddot{{\\boldsymbol{{r}}}} = \\sum \\boldsymbol{{F}}$ and $\\Theta\\, \\ddot\\theta = \\sum M$ about the centre of mass; eliminating the reactions leaves the equations of motion. The generalized coordinates are {}; the state is $[q, \\dot q]$.",
         list(&unknowns),
@@ -119,7 +119,7 @@ pub(crate) fn newton_document(eq: &Equations) -> Document {
 fn newton_blocks(d: &mut Document, eq: &Equations) {
     let sys = &eq.system;
     let ex = &sys.exprs;
-    let Some(nt) = eq.derivation.newton.as_ref() else {
+    let Some(nt) = eq.newton_terms() else {
         d.para("(No Newton–Euler derivation recorded.)".to_string());
         return;
     };
@@ -127,7 +127,7 @@ fn newton_blocks(d: &mut Document, eq: &Equations) {
     d.heading("Joints and contacts");
     let mut r = 0;
     for j in &sys.joints {
-        let (a, b) = (&eq.reactions[r], &eq.reactions[r + 1]);
+        let (a, b) = (&eq.reactions()[r], &eq.reactions()[r + 1]);
         r += 2;
         let name = |s: &Option<String>| s.clone().unwrap_or_else(|| "ground".to_string());
         let f = format!(
@@ -159,7 +159,7 @@ fn newton_blocks(d: &mut Document, eq: &Equations) {
             if c.description.is_empty() { String::new() } else { format!(" {}.", c.description) };
         let line = match c.kind {
             eom_mech::ContactKind::Rolling => {
-                let (t, n) = (&eq.reactions[r], &eq.reactions[r + 1]);
+                let (t, n) = (&eq.reactions()[r], &eq.reactions()[r + 1]);
                 r += 2;
                 format!(
                     "`{}`: the {} rolls without slip on the flat ground, touching it at ${}$. The ground pushes it with the tangential force ${}$ (static friction, along $x$) and the normal force ${}$ (along $y$).{what}",
@@ -171,7 +171,7 @@ fn newton_blocks(d: &mut Document, eq: &Equations) {
                 )
             }
             eom_mech::ContactKind::Sliding => {
-                let n = &eq.reactions[r];
+                let n = &eq.reactions()[r];
                 r += 1;
                 format!(
                     "`{}`: the {} slides without friction on the flat ground at ${}$. The ground pushes it with the normal force ${}$ (along $y$) alone.{what}",
@@ -190,7 +190,7 @@ fn newton_blocks(d: &mut Document, eq: &Equations) {
     let mut lines = Vec::new();
     for c in &nt.checks {
         let mut parts = Vec::new();
-        if c.kind != "rolling contact" && c.kind != "sliding contact" {
+        if !c.kind.is_contact() {
             parts.push(format!(
                 "\\dot{{\\boldsymbol{{p}}}}{} = {}",
                 sub(&c.of),
@@ -208,7 +208,7 @@ fn newton_blocks(d: &mut Document, eq: &Equations) {
         lines.push(format!(
             "&{} \\qquad \\text{{({} {})}}",
             parts.join(", \\quad "),
-            c.kind,
+            c.kind.name(),
             c.of.replace('_', "\\_")
         ));
     }
@@ -240,12 +240,10 @@ fn newton_blocks(d: &mut Document, eq: &Equations) {
     for (i, fb) in nt.free_bodies.iter().enumerate() {
         let mut sources: Vec<String> = Vec::new();
         for f in &fb.forces {
-            let s = if f.reaction {
-                format!("the reaction of `{}`", f.source)
-            } else if f.source == "gravity" {
-                "gravity".to_string()
-            } else {
-                format!("`{}`", f.source)
+            let s = match f.origin {
+                ForceOrigin::Reaction => format!("the reaction of `{}`", f.source),
+                ForceOrigin::Gravity => "gravity".to_string(),
+                ForceOrigin::Load => format!("`{}`", f.source),
             };
             if !sources.contains(&s) {
                 sources.push(s);
@@ -304,7 +302,7 @@ fn newton_blocks(d: &mut Document, eq: &Equations) {
     d.para("Each reaction is solved from a free-body equation in which its coefficient is a number (where there is one) and substituted into the others, in $\\ddot q$ with eq. (1) differentiated twice:".to_string());
     let mut lines = Vec::new();
     for s in &nt.substitutions {
-        let r = &eq.reactions[s.reaction];
+        let r = &eq.reactions()[s.reaction];
         let name = eom_sym::name_to_latex(&r.name);
         let pivot = if ex.as_num(s.pivot).is_some() {
             "}".to_string()
@@ -338,7 +336,7 @@ fn newton_blocks(d: &mut Document, eq: &Equations) {
     d.math(lines);
 
     d.heading("Equations of motion");
-    let qdd: Vec<String> = eq.accelerations.iter().map(|&s| ex.symbol_latex(s)).collect();
+    let qdd: Vec<String> = eq.state.speed_rates.iter().map(|&s| ex.symbol_latex(s)).collect();
     d.para(format!(
         "The free-body equations projected on each coordinate, $\\sum_b (m_b \\ddot{{\\boldsymbol{{r}}}}_b - \\sum \\boldsymbol{{F}}) \\cdot \\frac{{\\partial \\boldsymbol{{r}}_b}}{{\\partial q_i}} + (\\Theta_b \\ddot\\theta_b - \\sum M) \\frac{{\\partial \\theta_b}}{{\\partial q_i}} = 0$: the reactions drop out (they do no virtual work), and row $i$ is Lagrange's equation (9) for $q_i$. $M(q)\\, \\ddot q = F(q, \\dot q, u)$ with $\\ddot q = [{}]$:",
         qdd.join(", ")
@@ -365,7 +363,7 @@ fn reactions_section(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
         Some(det) => {
             d.para("With $\\ddot q = M^{-1} F$ by Cramer's rule, each reaction as a function of $q$, $\\dot q$ and $u$, over the determinant $D = \\det M > 0$:".to_string());
             lines.push(format!("D &= {}", tex(ex, det)));
-            for r in &eq.reactions {
+            for r in eq.reactions() {
                 if let Some(v) = r.numerator {
                     lines.push(format!(
                         "D\\, {} &= {}",
@@ -380,7 +378,7 @@ fn reactions_section(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
                 "With more than {} coordinates $M$ is not inverted symbolically: each reaction in terms of $\\ddot q$, to be evaluated with the $\\ddot q$ of a simulation:",
                 eom_mech::CRAMER_MAX
             ));
-            for r in &eq.reactions {
+            for r in eq.reactions() {
                 lines.push(format!(
                     "{} &= {}",
                     eom_sym::name_to_latex(&r.name),
@@ -397,10 +395,10 @@ fn reactions_section(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
     for f in &nt.friction {
         let contact = eq.system.contacts.iter().find(|c| c.name == f.contact);
         let body = contact.map_or("body", |c| c.body.as_str());
-        let (t, n) = match eq.reactions.iter().position(|r| r.of == f.contact) {
+        let (t, n) = match eq.reactions().iter().position(|r| r.of == f.contact) {
             Some(i) => (
-                signed(&eq.reactions[i].name, eq.reactions[i].negated),
-                signed(&eq.reactions[i + 1].name, eq.reactions[i + 1].negated),
+                signed(&eq.reactions()[i].name, eq.reactions()[i].negated),
+                signed(&eq.reactions()[i + 1].name, eq.reactions()[i + 1].negated),
             ),
             None => ("F_T".to_string(), "F_N".to_string()),
         };
@@ -447,7 +445,7 @@ pub(crate) fn both_document(l: &Equations, n: &Equations, a: &Agreement) -> Docu
 pub(crate) fn text_extra(eq: &Equations) -> String {
     let ex = &eq.system.exprs;
     let mut out = String::new();
-    let Some(nt) = eq.derivation.newton.as_ref() else { return out };
+    let Some(nt) = eq.newton_terms() else { return out };
     if nt.determinant.is_some() {
         out.push_str("# reactions, in terms of q, dot(q), u\n");
     } else {
@@ -456,7 +454,7 @@ pub(crate) fn text_extra(eq: &Equations) -> String {
             eom_mech::CRAMER_MAX
         ));
     }
-    for r in &eq.reactions {
+    for r in eq.reactions() {
         out.push_str(&format!(
             "{} = {}\n",
             r.name,

@@ -1,6 +1,6 @@
 //! The derivation by Lagrange's equations, step by step, in the paper's order.
 
-use eom_mech::{Equations, LoadTerms};
+use eom_mech::{Equations, LoadClass, LoadTerms};
 use eom_sym::{Exprs, Id};
 
 use crate::doc::Document;
@@ -32,7 +32,7 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     let sys = &eq.system;
     let ex = &sys.exprs;
     let q: Vec<String> = sys.coordinates.iter().map(|c| ex.symbol_latex(c.symbol)).collect();
-    let qd: Vec<String> = eq.velocities.iter().map(|&s| ex.symbol_latex(s)).collect();
+    let qd: Vec<String> = eq.state.speeds.iter().map(|&s| ex.symbol_latex(s)).collect();
     let mut d = Document { title: format!("{} (`{}`)", sys.title, sys.name), blocks: Vec::new() };
 
     d.para(format!(
@@ -93,14 +93,14 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     }
 
     d.heading("Loads");
-    for l in &eq.derivation.loads {
+    for l in &eq.loads {
         d.para(assumption(ex, l));
     }
 
     d.heading("Positions");
     d.para("Centre-of-mass positions and angles of the bodies (eq. 1):".to_string());
     let mut lines = Vec::new();
-    for b in &eq.derivation.bodies {
+    for b in &eq.bodies {
         lines.push(format!("\\boldsymbol{{r}}{} &= {}", sub(&b.name), vector(ex, &b.position)));
         if let Some(a) = b.angle {
             lines.push(format!("\\theta{} &= {}", sub(&b.name), tex(ex, a)));
@@ -110,7 +110,7 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
 
     d.heading("Velocities");
     let mut lines = Vec::new();
-    for b in &eq.derivation.bodies {
+    for b in &eq.bodies {
         lines.push(format!(
             "\\dot{{\\boldsymbol{{r}}}}{} &= {}",
             sub(&b.name),
@@ -125,7 +125,6 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     d.heading("Kinetic energy");
     d.para("$K = \\sum_b \\tfrac12 m_b\\, \\dot{\\boldsymbol{r}}_b^2 + \\tfrac12 \\Theta_b\\, \\omega_b^2$ (eq. 12):".to_string());
     let mut lines: Vec<String> = eq
-        .derivation
         .bodies
         .iter()
         .map(|b| format!("K{} &= {}", sub(&b.name), tex(ex, b.kinetic_energy)))
@@ -136,13 +135,12 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     d.heading("Potential energy");
     d.para("Gravity, $\\Pi_b = -m_b\\, \\boldsymbol{g} \\cdot \\boldsymbol{r}_b$, and springs (eq. 11):".to_string());
     let mut lines: Vec<String> = eq
-        .derivation
         .bodies
         .iter()
         .filter(|b| !ex.is_zero(b.potential_energy))
         .map(|b| format!("\\Pi{} &= {}", sub(&b.name), tex(ex, b.potential_energy)))
         .collect();
-    for l in &eq.derivation.loads {
+    for l in &eq.loads {
         if let Some(p) = l.potential {
             lines.push(format!("\\Pi{} &= {}", sub(&l.name), tex(ex, p)));
         }
@@ -152,10 +150,10 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
 
     d.heading("Generalized forces");
     d.para("By virtual work, $Q_i = \\sum_k \\boldsymbol{F}_k^\\mathsf{T} \\frac{\\partial \\boldsymbol{r}_k}{\\partial q_i} + \\sum_j \\tau_j \\frac{\\partial \\theta_j}{\\partial q_i}$ (eq. 10); reaction forces of ideal constraints do no virtual work.".to_string());
-    for l in &eq.derivation.loads {
+    for l in &eq.loads {
         load_section(&mut d, ex, l, &q, &qd);
     }
-    if eq.derivation.loads.len() != 1 {
+    if eq.loads.len() != 1 {
         let lines = q
             .iter()
             .zip(&eq.generalized_forces)
@@ -167,7 +165,7 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
 
     d.heading("Lagrange's equations");
     d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9), term by term:".to_string());
-    for (i, t) in eq.derivation.lagrange.iter().enumerate() {
+    for (i, t) in eq.lagrange_terms().unwrap_or_default().iter().enumerate() {
         d.para(format!("For ${}$:", q[i]));
         let mut lines = vec![
             format!("\\frac{{\\partial K}}{{\\partial {}}} &= {}", qd[i], tex(ex, t.dk_dqd)),
@@ -186,7 +184,7 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
                 format!(
                     "\\left({}\\right) {}",
                     tex(ex, eq.mass_matrix[i][j]),
-                    ex.symbol_latex(eq.accelerations[j])
+                    ex.symbol_latex(eq.state.speed_rates[j])
                 )
             })
             .collect();
@@ -195,7 +193,7 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     }
 
     d.heading("Equations of motion");
-    let qdd: Vec<String> = eq.accelerations.iter().map(|&s| ex.symbol_latex(s)).collect();
+    let qdd: Vec<String> = eq.state.speed_rates.iter().map(|&s| ex.symbol_latex(s)).collect();
     d.para(format!(
         "$M(q)\\, \\ddot q = F(q, \\dot q, u)$ with $\\ddot q = [{}]$:",
         qdd.join(", ")
@@ -218,8 +216,8 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
 
 /// The physical assumption a load encodes, in words.
 fn assumption(ex: &Exprs, l: &LoadTerms) -> String {
-    match l.kind {
-        "torque" => {
+    match l.class {
+        LoadClass::Torque => {
             let t = &l.torques[0];
             format!(
                 "`{}`: the torque ${}$ acts on the {} alone; no other body takes a reaction torque.",
@@ -228,7 +226,7 @@ fn assumption(ex: &Exprs, l: &LoadTerms) -> String {
                 t.body
             )
         }
-        "motor" => {
+        LoadClass::Motor => {
             let (a, b) = (&l.torques[0], &l.torques[1]);
             format!(
                 "`{}`: a motor between the {} and the {}: its torque ${}$ drives the {}, and its reaction ${}$ acts on the {}, which holds the stator.",
@@ -241,16 +239,16 @@ fn assumption(ex: &Exprs, l: &LoadTerms) -> String {
                 b.body
             )
         }
-        "couple" => format!(
+        LoadClass::Couple => format!(
             "`{}`: a force couple on the rim of a body (eq. 13), which is a torque on that body alone.",
             l.name
         ),
-        "force" => format!("`{}`: a force applied at a point.", l.name),
-        "spring" => format!("`{}`: a spring, which adds potential energy.", l.name),
-        "damper" => {
+        LoadClass::Force => format!("`{}`: a force applied at a point.", l.name),
+        LoadClass::Spring => format!("`{}`: a spring, which adds potential energy.", l.name),
+        LoadClass::Damper => {
             format!("`{}`: a viscous damper, through a Rayleigh dissipation function.", l.name)
         }
-        _ => format!("`{}`: a generalized force given directly.", l.name),
+        LoadClass::Generalized => format!("`{}`: a generalized force given directly.", l.name),
     }
 }
 
@@ -260,8 +258,8 @@ fn load_section(d: &mut Document, ex: &Exprs, l: &LoadTerms, q: &[String], qd: &
             .map(|i| format!("Q_{{{}}} &= {} = {}", q[i], prefix(i), tex(ex, l.generalized[i])))
             .collect()
     };
-    match l.kind {
-        "torque" | "motor" => {
+    match l.class {
+        LoadClass::Torque | LoadClass::Motor => {
             d.para(assumption(ex, l));
             let lines = qlines(&|i| {
                 l.torques
@@ -279,7 +277,7 @@ fn load_section(d: &mut Document, ex: &Exprs, l: &LoadTerms, q: &[String], qd: &
             });
             d.math(lines);
         }
-        "couple" | "force" => {
+        LoadClass::Couple | LoadClass::Force => {
             d.para(format!("{} Its forces and their points of application:", assumption(ex, l)));
             let mut lines = Vec::new();
             for (k, f) in l.forces.iter().enumerate() {
@@ -297,17 +295,17 @@ fn load_section(d: &mut Document, ex: &Exprs, l: &LoadTerms, q: &[String], qd: &
                     .join(" + ")
             }));
             d.math(lines);
-            if l.kind == "couple" {
+            if l.class == LoadClass::Couple {
                 d.para("The couple's forces cancel, but their virtual work does not: it is the torque times the virtual rotation (eq. 14).".to_string());
             }
         }
-        "spring" => {
+        LoadClass::Spring => {
             d.para(assumption(ex, l));
             if let Some(p) = l.potential {
                 d.math(vec![format!("\\Pi{} &= {}", sub(&l.name), tex(ex, p))]);
             }
         }
-        "damper" => {
+        LoadClass::Damper => {
             d.para(format!(
                 "{} It contributes $Q_i = -\\partial R / \\partial \\dot q_i$:",
                 assumption(ex, l)
@@ -319,7 +317,7 @@ fn load_section(d: &mut Document, ex: &Exprs, l: &LoadTerms, q: &[String], qd: &
             lines.extend(qlines(&|i| format!("-\\frac{{\\partial R}}{{\\partial {}}}", qd[i])));
             d.math(lines);
         }
-        _ => {
+        LoadClass::Generalized => {
             d.para(assumption(ex, l));
             let lines = (0..q.len())
                 .filter(|&i| !ex.is_zero(l.generalized[i]))

@@ -3,8 +3,9 @@
 //! [`TapeModel`] lowers the mass matrix, forcing and energies of an
 //! [`eom_mech::Equations`] to one [`eom_sym::Tape`] whose inputs are the state, the inputs
 //! and the parameters (so parameters can change without recompiling), and implements
-//! [`eom_sim::Dynamics`]: `ẋ = [q̇, M⁻¹F]`, with `M q̈ = F` solved by a Cholesky
-//! factorization at every call (no allocation per call).
+//! [`eom_sim::Dynamics`] over the equations' [`State`](eom_mech::State) `x = [q, u]`:
+//! `ẋ = [q̇(q, u), M⁻¹F]`, with `M u̇ = F` solved by a Cholesky factorization at every call
+//! (no allocation per call).
 
 use std::cell::RefCell;
 
@@ -40,8 +41,14 @@ pub enum TapeError {
 #[derive(Debug)]
 pub struct TapeModel {
     tape: Tape,
+    /// Number of coordinates.
     n: usize,
+    /// Number of speeds (the size of `M`).
+    ns: usize,
+    /// Number of inputs.
     nu: usize,
+    /// Whether the tape computes `q̇` (after `M`, `F`, `K`, `Π`), or `q̇ = u` is copied.
+    kinematic: bool,
     names: Vec<String>,
     input_names: Vec<String>,
     parameter_names: Vec<String>,
@@ -57,7 +64,9 @@ impl Clone for TapeModel {
         TapeModel {
             tape: self.tape.clone(),
             n: self.n,
+            ns: self.ns,
             nu: self.nu,
+            kinematic: self.kinematic,
             names: self.names.clone(),
             input_names: self.input_names.clone(),
             parameter_names: self.parameter_names.clone(),
@@ -73,29 +82,33 @@ impl TapeModel {
     /// Compiles `eq` with its parameters at the model's values.
     pub fn new(eq: &Equations) -> Result<TapeModel, TapeError> {
         let sys = &eq.system;
-        let n = eq.dof();
+        let state = &eq.state;
+        let (n, ns) = (state.n_coordinates(), state.n_speeds());
         let nu = sys.inputs.len();
-        let mut inputs: Vec<Symbol> = eq.coordinates();
-        inputs.extend(eq.velocities.iter().copied());
+        let mut inputs: Vec<Symbol> = state.symbols();
         inputs.extend(eq.inputs());
         inputs.extend(sys.parameters.iter().map(|p| p.quantity.symbol));
         let mut outputs: Vec<Id> = eq.mass_matrix.iter().flatten().copied().collect();
         outputs.extend(eq.forcing.iter().copied());
         outputs.push(eq.kinetic_energy);
         outputs.push(eq.potential_energy);
+        let kinematic = !state.identity_kinematics(&sys.exprs);
+        if kinematic {
+            outputs.extend(state.kinematic.iter().copied());
+        }
         let tape = Tape::compile(&sys.exprs, &inputs, &outputs)?;
-        let mut args = vec![0.0; 2 * n + nu];
+        let mut args = vec![0.0; state.len() + nu];
         args.extend(sys.parameters.iter().map(|p| p.value));
-        let mut names: Vec<String> = sys.coordinates.iter().map(|c| c.name.clone()).collect();
-        names.extend(sys.coordinates.iter().map(|c| format!("{}_dot", c.name)));
         Ok(TapeModel {
             scratch: RefCell::new(tape.new_scratch()),
             out: RefCell::new(vec![0.0; outputs.len()]),
-            work: RefCell::new(vec![0.0; n * n + n]),
+            work: RefCell::new(vec![0.0; ns * ns + ns]),
             tape,
             n,
+            ns,
             nu,
-            names,
+            kinematic,
+            names: state.names(&sys.exprs),
             input_names: sys.inputs.iter().map(|u| u.name.clone()).collect(),
             parameter_names: sys.parameters.iter().map(|p| p.quantity.name.clone()).collect(),
             args: RefCell::new(args),
@@ -110,7 +123,7 @@ impl TapeModel {
                 known: self.parameter_names.join(", "),
             }
         })?;
-        let base = 2 * self.n + self.nu;
+        let base = self.n + self.ns + self.nu;
         self.args.get_mut()[base + k] = value;
         Ok(())
     }
@@ -120,28 +133,35 @@ impl TapeModel {
         self.n
     }
 
+    /// Number of generalized speeds (the size of `M`, and of [`TapeModel::accelerations`]).
+    pub fn n_speeds(&self) -> usize {
+        self.ns
+    }
+
     /// `K + Π` at the state `x`.
     pub fn energy(&self, x: &[f64]) -> f64 {
         let u = vec![0.0; self.nu];
         self.evaluate(x, &u);
         let out = self.out.borrow();
-        let k = self.n * self.n + self.n;
+        let k = self.ns * self.ns + self.ns;
         out[k] + out[k + 1]
     }
 
     /// Evaluates the tape at (x, u) into `self.out`.
     fn evaluate(&self, x: &[f64], u: &[f64]) {
         let mut args = self.args.borrow_mut();
-        args[..2 * self.n].copy_from_slice(x);
-        args[2 * self.n..2 * self.n + self.nu].copy_from_slice(u);
+        let nx = self.n + self.ns;
+        args[..nx].copy_from_slice(x);
+        args[nx..nx + self.nu].copy_from_slice(u);
         self.tape.eval(&args, &mut self.scratch.borrow_mut(), &mut self.out.borrow_mut());
     }
 
-    /// `q̈` at (x, u), or `None` when `M` is not positive definite there.
+    /// `u̇` (the speeds' rates; `q̈` where the speeds are `q̇`) at (x, u) into `qdd`;
+    /// false when `M` is not positive definite there.
     pub fn accelerations(&self, x: &[f64], u: &[f64], qdd: &mut [f64]) -> bool {
         self.evaluate(x, u);
         let out = self.out.borrow();
-        let n = self.n;
+        let n = self.ns;
         let mut work = self.work.borrow_mut();
         let (m, f) = work.split_at_mut(n * n);
         m.copy_from_slice(&out[..n * n]);
@@ -194,18 +214,24 @@ fn cholesky_solve(m: &mut [f64], b: &mut [f64], n: usize) -> bool {
 
 impl Dynamics for TapeModel {
     fn n_states(&self) -> usize {
-        2 * self.n
+        self.n + self.ns
     }
     fn n_inputs(&self) -> usize {
         self.nu
     }
     fn rhs(&self, _t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        let n = self.n;
-        dx[..n].copy_from_slice(&x[n..]);
+        let (n, ns) = (self.n, self.ns);
         if !self.accelerations(x, u, &mut dx[n..]) {
             // A singular mass matrix: the integrator reports the non-finite derivative
             // with the time and state.
             dx[n..].fill(f64::NAN);
+        }
+        if self.kinematic {
+            // q̇ = W(q) u + w, after M, F, K and Π on the tape.
+            let at = ns * ns + ns + 2;
+            dx[..n].copy_from_slice(&self.out.borrow()[at..at + n]);
+        } else {
+            dx[..n].copy_from_slice(&x[n..n + ns]);
         }
     }
     fn state_names(&self) -> Vec<String> {

@@ -110,13 +110,9 @@ pub mod build {
             return path.to_path_buf();
         };
         let mut up = PathBuf::new();
-        for dir in manifest_dir.ancestors() {
+        for dir in crate::codegen::model_dirs(manifest_dir) {
             if dir.join(path).is_file() {
                 return up.join(path);
-            }
-            // The workspace root: cargo writes `Cargo.lock` there before building.
-            if dir.join("Cargo.lock").is_file() {
-                break;
             }
             up.push("..");
         }

@@ -1,0 +1,198 @@
+//! Newton–Euler, the paper's section II.A: every body cut free, the reaction forces of
+//! the joints and contacts as unknowns, `m r̈ = ΣF` and `Θ θ̈ = ΣM` per body (eq. 5, 6),
+//! and the reactions eliminated (eq. 7, 8).
+//!
+//! Two things come out of the free-body equations:
+//!
+//! - **`M` and `F`**, by projecting the free-body equations on the coordinates
+//!   ([`project`]): the reactions of ideal joints and contacts drop out (they do no
+//!   virtual work; that they do is checked symbolically), and what is left is Lagrange's
+//!   equation (9) term for term, so `M` and `F` are the very nodes
+//!   [`lagrange`](crate::lagrange) gives.
+//! - **The reactions**, by elimination as in the paper ([`eliminate`]), each then in terms
+//!   of `q̈`, and for up to [`CRAMER_MAX`] coordinates in terms of `q`, `q̇` and `u` by
+//!   Cramer's rule ([`reactions`]).
+//!
+//! [`newton`] is the pipeline, one named step per line.
+
+mod eliminate;
+mod free_body;
+mod project;
+mod reactions;
+mod record;
+mod unknowns;
+
+pub use record::{
+    Axis, BodyForce, CRAMER_MAX, ForceOrigin, FreeBody, FreeBodyEquation, FrictionCheck,
+    NewtonTerms, Reaction, ReactionAxis, ReducedEquation, Substitution,
+};
+
+use eom_sym::Id;
+
+use crate::equations::Derivation;
+use crate::skeleton::Skeleton;
+use crate::{Equations, MechError, System};
+
+/// Derives the equations of motion of `system` by Newton–Euler (the paper's section II.A).
+///
+/// Needs every constraint of the kinematics as a joint or contact (3 free-body equations
+/// per body with an angle, 2 per point mass, equal to the coordinates plus the reaction
+/// unknowns), every force load with its body (`on`), and springs and dampers only as
+/// torques between two bodies' angles; a generalized force has no free-body form.
+pub fn newton(system: &System) -> Result<Equations, MechError> {
+    let mut s = Skeleton::new(system)?;
+    let (checks, problems) = crate::kinematics::point_checks(s.ex(), system);
+    if let Some((_, e)) = problems.into_iter().next() {
+        return Err(e);
+    }
+    unknowns::constant_masses(&s.sys.exprs, system, &s.state)?;
+    let unknowns = unknowns::declare(s.ex(), system)?;
+    unknowns::count(system, unknowns.len())?;
+    let energies = s.energies(system)?;
+
+    let free_bodies = free_body::cut_free(s.ex(), system, &energies.loads, &unknowns)?;
+    let equations = free_body::balance(s.ex(), &free_bodies);
+    let ex = s.ex();
+    let residuals: Vec<Id> = equations
+        .iter()
+        .map(|e| {
+            let r = ex.sub(e.lhs, e.rhs);
+            ex.canonical(r)
+        })
+        .collect();
+    let projected =
+        project::project(&mut s, system, &free_bodies, &equations, &residuals, &unknowns)?;
+
+    let ex = s.ex();
+    let elimination = eliminate::eliminate(ex, &equations, &residuals, &unknowns)?;
+    let cramer = reactions::cramer(ex, &projected.mass_matrix, &projected.forcing);
+    let qdd = s.state.speed_rates.clone();
+    let ex = s.ex();
+    let reactions = reactions::solved(ex, &unknowns, &elimination.values, cramer.as_ref(), &qdd);
+    let friction = reactions::friction(ex, system, &reactions);
+
+    let record = NewtonTerms {
+        free_bodies,
+        equations,
+        checks,
+        substitutions: elimination.substitutions,
+        reduced: elimination.reduced,
+        reactions,
+        determinant: cramer.map(|c| c.determinant),
+        friction,
+    };
+    let project::Projected { mass_matrix, forcing, generalized } = projected;
+    s.finish(mass_matrix, forcing, generalized, energies, Derivation::Newton(Box::new(record)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compare::compare;
+    use crate::kinematics::{Constraint, check_constraints};
+    use crate::system::ContactKind;
+    use crate::{Body, Contact, Joint, Load, LoadKind, lagrange};
+    use eom_sym::{Rational, Symbol};
+
+    fn rat(p: i64, q: i64) -> Rational {
+        Rational::frac(p, q).expect("nonzero")
+    }
+
+    /// A pendulum: a rod on a fixed pivot.
+    fn pendulum(pivot_at_end: bool) -> System {
+        let mut sys = System::new("pendulum", "Pendulum");
+        let m = sys.add_parameter("m", 1.0, "kg", "").unwrap();
+        let l = sys.add_parameter("l", 1.0, "m", "").unwrap();
+        let g = sys.add_parameter("g", 9.81, "m/s^2", "").unwrap();
+        let th = sys.add_coordinate("theta", "rad", "").unwrap();
+        let ex = &mut sys.exprs;
+        let (s, c) = (ex.sin(th), ex.cos(th));
+        let half = ex.num(rat(1, 2));
+        let x = ex.mul(&[half, l, s]);
+        let y = ex.mul(&[half, l, c]);
+        let y = ex.neg(y);
+        let twelfth = ex.num(rat(1, 12));
+        let i = ex.mul(&[m, l, l, twelfth]);
+        let down = ex.neg(g);
+        let zero = ex.zero();
+        sys.set_gravity([zero, down]);
+        sys.add_body(Body {
+            name: "rod".into(),
+            mass: m,
+            inertia: Some(i),
+            position: [x, y],
+            angle: Some(th),
+            description: String::new(),
+        })
+        .unwrap();
+        let point = if pivot_at_end { [zero, zero] } else { [x, y] };
+        sys.add_joint(Joint::revolute("pivot", None, Some("rod"), point)).unwrap();
+        sys
+    }
+
+    #[test]
+    fn pendulum_agrees_with_lagrange_and_holds_its_weight() {
+        let sys = pendulum(true);
+        let a = lagrange(&sys).unwrap();
+        let b = newton(&sys).unwrap();
+        assert_eq!(
+            a.system.exprs.to_text(a.mass_matrix[0][0]),
+            b.system.exprs.to_text(b.mass_matrix[0][0])
+        );
+        let agreement = compare(&a, &b);
+        assert!(agreement.equal && agreement.method == eom_sym::Method::Canonical, "{agreement:?}");
+        // Hanging at rest: the pivot carries the weight.
+        let fy = b.reaction("F_pivot_y").unwrap().value.unwrap();
+        let ex = &b.system.exprs;
+        let at = |s: Symbol| match ex.symbol_name(s) {
+            "theta" => Some(0.0),
+            _ => Some(sys.parameter_value(s).unwrap_or(0.0)),
+        };
+        assert!((ex.eval(fy, &at).unwrap() - 9.81).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_pivot_off_the_rod_is_refused() {
+        // A pivot at the centre of mass (which moves) contradicts a rod swinging about 0.
+        let sys = pendulum(false);
+        let e = newton(&sys).unwrap_err();
+        assert!(
+            matches!(&e, MechError::JointInconsistent { joint, .. } if joint == "pivot"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn missing_reactions_are_counted() {
+        let mut sys = pendulum(true);
+        sys.joints.clear();
+        let e = newton(&sys).unwrap_err();
+        assert!(e.to_string().contains("2 reaction components are missing"), "{e}");
+    }
+
+    #[test]
+    fn generalized_forces_have_no_free_body() {
+        let mut sys = pendulum(true);
+        let one = sys.exprs.one();
+        sys.add_load(Load {
+            name: "push".into(),
+            description: String::new(),
+            kind: LoadKind::Generalized { coordinate: "theta".into(), value: one },
+        });
+        assert!(matches!(newton(&sys), Err(MechError::NoFreeBodyForm { .. })));
+        assert!(lagrange(&sys).is_ok());
+    }
+
+    #[test]
+    fn a_sliding_contact_that_sinks_is_refused() {
+        let mut sys = pendulum(true);
+        let p = sys.bodies[0].position;
+        sys.add_contact(Contact::new("floor", ContactKind::Sliding, "rod", p)).unwrap();
+        let problems = check_constraints(&sys);
+        assert_eq!(problems.len(), 1);
+        assert!(matches!(
+            problems[0],
+            (Constraint::Contact(0), MechError::ContactLeavesGround { .. })
+        ));
+    }
+}

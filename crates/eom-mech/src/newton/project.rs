@@ -1,0 +1,95 @@
+//! `M`, `F` and `Q` from the free-body equations projected on each coordinate (virtual
+//! work): row `i` is `Σ_b (m r̈ − ΣF)·∂r_b/∂qᵢ + (Θ θ̈ − ΣM) ∂θ_b/∂qᵢ`. The reactions of
+//! ideal joints and contacts drop out of it (they do no virtual work; that they do is
+//! checked symbolically), and what is left is Lagrange's equation (9) term for term.
+
+use std::collections::HashMap;
+
+use eom_sym::Id;
+
+use crate::kinematics::same;
+use crate::newton::record::{Axis, ForceOrigin, FreeBody, FreeBodyEquation};
+use crate::newton::unknowns::Unknown;
+use crate::skeleton::Skeleton;
+use crate::{MechError, System};
+
+/// The projection's result.
+pub(crate) struct Projected {
+    pub(crate) mass_matrix: Vec<Vec<Id>>,
+    pub(crate) forcing: Vec<Id>,
+    /// `Q`: the applied forces and torques alone, projected.
+    pub(crate) generalized: Vec<Id>,
+}
+
+/// Projects the free-body equations (their residuals `lhs − rhs`) on every coordinate.
+pub(crate) fn project(
+    s: &mut Skeleton,
+    system: &System,
+    free: &[FreeBody],
+    fbe: &[FreeBodyEquation],
+    residuals: &[Id],
+    unknowns: &[Unknown],
+) -> Result<Projected, MechError> {
+    let n = s.state.n_coordinates();
+    let q = s.state.coordinates.clone();
+    let zero = s.ex().zero();
+    let no_reaction: HashMap<Id, Id> = unknowns.iter().map(|u| (u.id, zero)).collect();
+    let mut mass_matrix = Vec::with_capacity(n);
+    let mut forcing = Vec::with_capacity(n);
+    let mut generalized = Vec::with_capacity(n);
+    for (i, &qi) in q.iter().enumerate() {
+        let ex = s.ex();
+        let mut parts = Vec::new();
+        let mut applied = Vec::new();
+        for (e, &res) in fbe.iter().zip(residuals) {
+            let b = &system.bodies[e.body];
+            let coordinate = match e.axis {
+                Axis::X => b.position[0],
+                Axis::Y => b.position[1],
+                Axis::Rotation => b.angle.expect("a rotation equation has an angle"),
+            };
+            let d = ex.diff(coordinate, qi);
+            if ex.is_zero(d) {
+                continue;
+            }
+            parts.push(ex.mul2(res, d));
+            // Q: the applied forces and torques alone (no gravity, no reactions).
+            let fb = &free[e.body];
+            let mut loads_here: Vec<Id> = Vec::new();
+            for f in fb.forces.iter().filter(|f| f.origin == ForceOrigin::Load) {
+                loads_here.push(match e.axis {
+                    Axis::X => f.force[0],
+                    Axis::Y => f.force[1],
+                    Axis::Rotation => f.moment,
+                });
+            }
+            if e.axis == Axis::Rotation {
+                loads_here.extend(fb.torques.iter().map(|t| t.1));
+            }
+            let sum = ex.add(&loads_here);
+            applied.push(ex.mul2(sum, d));
+        }
+        let residual = ex.add(&parts);
+        let residual = ex.canonical(residual);
+        for u in unknowns {
+            let c = ex.diff(residual, u.symbol);
+            let c = ex.canonical(c);
+            if !same(ex, c, zero) {
+                return Err(MechError::ReactionDoesWork {
+                    reaction: u.spec.name.clone(),
+                    of: u.of.clone(),
+                    coordinate: system.coordinates[i].name.clone(),
+                });
+            }
+        }
+        let residual = ex.subs(residual, &no_reaction);
+        let residual = ex.canonical(residual);
+        let (row, f) = s.split(residual);
+        mass_matrix.push(row);
+        forcing.push(f);
+        let ex = s.ex();
+        let qi = ex.add(&applied);
+        generalized.push(ex.canonical(qi));
+    }
+    Ok(Projected { mass_matrix, forcing, generalized })
+}

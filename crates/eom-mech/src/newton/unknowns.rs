@@ -1,0 +1,115 @@
+//! The unknowns of Newton–Euler: one plain symbol per reaction component of the joints
+//! and contacts, and the count that must match the free-body equations.
+
+use eom_sym::{Exprs, Id, Symbol, SymbolKind};
+
+use crate::newton::record::ReactionAxis;
+use crate::system::{ContactKind, ReactionComponent};
+use crate::{MechError, State, System};
+
+/// A reaction unknown while the equations are set up.
+pub(crate) struct Unknown {
+    pub(crate) component: ReactionAxis,
+    pub(crate) of: String,
+    pub(crate) spec: ReactionComponent,
+    pub(crate) symbol: Symbol,
+    pub(crate) id: Id,
+}
+
+impl Unknown {
+    /// The force component: the unknown, or minus it.
+    pub(crate) fn force(&self, ex: &mut Exprs) -> Id {
+        if self.spec.negated { ex.neg(self.id) } else { self.id }
+    }
+}
+
+/// `m r̈ = ΣF` and `Θ θ̈ = ΣM` need masses and inertias that do not change with the
+/// coordinates.
+pub(crate) fn constant_masses(ex: &Exprs, system: &System, state: &State) -> Result<(), MechError> {
+    for b in &system.bodies {
+        for (what, e) in [("mass", Some(b.mass)), ("inertia", b.inertia)] {
+            if let Some(e) = e
+                && state.coordinates.iter().any(|&s| ex.contains(e, s))
+            {
+                return Err(MechError::VariableMass { body: b.name.clone(), what: what.into() });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One unknown per reaction component, joints first then contacts, in model order.
+pub(crate) fn declare(ex: &mut Exprs, system: &System) -> Result<Vec<Unknown>, MechError> {
+    let mut unknowns: Vec<Unknown> = Vec::new();
+    for j in &system.joints {
+        for (spec, component) in j.reactions.iter().zip([ReactionAxis::X, ReactionAxis::Y]) {
+            unknowns.push(unknown(ex, spec, component, &j.name)?);
+        }
+    }
+    for c in &system.contacts {
+        let components: &[ReactionAxis] = match c.kind {
+            ContactKind::Rolling => &[ReactionAxis::Tangential, ReactionAxis::Normal],
+            ContactKind::Sliding => &[ReactionAxis::Normal],
+        };
+        if c.reactions.len() != components.len() {
+            return Err(MechError::ReactionArity {
+                of: c.name.clone(),
+                expected: components.len(),
+                found: c.reactions.len(),
+            });
+        }
+        for (spec, &component) in c.reactions.iter().zip(components) {
+            unknowns.push(unknown(ex, spec, component, &c.name)?);
+        }
+    }
+    Ok(unknowns)
+}
+
+/// Declares a reaction's unknown as a plain symbol.
+fn unknown(
+    ex: &mut Exprs,
+    spec: &ReactionComponent,
+    component: ReactionAxis,
+    of: &str,
+) -> Result<Unknown, MechError> {
+    if ex.lookup(&spec.name).is_some() {
+        return Err(MechError::Duplicate { name: spec.name.clone() });
+    }
+    let symbol = ex
+        .declare(&spec.name, SymbolKind::Plain)
+        .map_err(|_| MechError::Duplicate { name: spec.name.clone() })?;
+    let id = ex.sym(symbol);
+    Ok(Unknown { component, of: of.to_string(), spec: spec.clone(), symbol, id })
+}
+
+/// One unknown per free-body equation: 3 per body with an angle, 2 per point mass, equal
+/// to the coordinates plus the reaction unknowns.
+pub(crate) fn count(system: &System, unknowns: usize) -> Result<usize, MechError> {
+    let rigid = system.bodies.iter().filter(|b| b.angle.is_some()).count();
+    let points = system.bodies.len() - rigid;
+    let equations = 3 * rigid + 2 * points;
+    let n = system.coordinates.len();
+    if equations != n + unknowns {
+        return Err(MechError::ReactionCount(count_message(equations, rigid, points, n, unknowns)));
+    }
+    Ok(equations)
+}
+
+fn count_message(equations: usize, rigid: usize, points: usize, n: usize, k: usize) -> String {
+    let what = format!(
+        "Newton–Euler needs one unknown per free-body equation: {equations} equations (3 for each of {rigid} bodies with an angle, 2 for each of {points} point masses), but {n} coordinates and {k} reaction components make {}",
+        n + k
+    );
+    if equations > n + k {
+        let missing = equations - n - k;
+        format!(
+            "{what}: {missing} reaction component{} missing; every constraint the kinematics impose (a pivot, a wheel on the ground, a cart on its track) needs a [[joints]] or [[contacts]] entry",
+            if missing == 1 { " is" } else { "s are" }
+        )
+    } else {
+        format!(
+            "{what}: {} reaction components too many; a joint or contact repeats a constraint, or one the kinematics do not impose",
+            n + k - equations
+        )
+    }
+}

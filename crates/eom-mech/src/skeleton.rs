@@ -1,0 +1,153 @@
+//! What every method of derivation does, whatever it does in between: declare the state
+//! (coordinates, speeds and their rates), compute each body's kinematics and energies and
+//! each load's virtual work, split the equations into `M` and `F`, and check `M`.
+
+use std::collections::HashMap;
+
+use eom_sym::{Exprs, Id, Symbol};
+
+use crate::energy::body_terms;
+use crate::equations::{BodyTerms, Derivation, LoadTerms};
+use crate::virtual_work::load_terms;
+use crate::{Equations, MechError, State, System};
+
+/// A derivation under way: the system's copy whose store grows, and its state.
+pub(crate) struct Skeleton {
+    /// The copy of the system the derivation builds in.
+    pub(crate) sys: System,
+    /// The state layout.
+    pub(crate) state: State,
+}
+
+/// The energies and virtual work of a system, shared by every method.
+pub(crate) struct Energies {
+    /// Per body.
+    pub(crate) bodies: Vec<BodyTerms>,
+    /// Per load.
+    pub(crate) loads: Vec<LoadTerms>,
+    /// `K`.
+    pub(crate) kinetic: Id,
+    /// The parts of `Π`: each body's, then each spring's.
+    pub(crate) potential_parts: Vec<Id>,
+    /// `Π`.
+    pub(crate) potential: Id,
+    /// `R`.
+    pub(crate) dissipation: Id,
+}
+
+impl Skeleton {
+    /// Starts a derivation of `system` with the coordinates' rates as speeds.
+    pub(crate) fn new(system: &System) -> Result<Skeleton, MechError> {
+        if system.coordinates.is_empty() {
+            return Err(MechError::NoCoordinates);
+        }
+        let mut sys = system.clone();
+        let q: Vec<Symbol> = system.coordinates.iter().map(|c| c.symbol).collect();
+        let state = State::velocities(&mut sys.exprs, &q);
+        Ok(Skeleton { sys, state })
+    }
+
+    /// The store.
+    pub(crate) fn ex(&mut self) -> &mut Exprs {
+        &mut self.sys.exprs
+    }
+
+    /// Each body's kinematics and energies, each load's virtual work, and their sums.
+    pub(crate) fn energies(&mut self, system: &System) -> Result<Energies, MechError> {
+        let ex = &mut self.sys.exprs;
+        let (q, u) = (&self.state.coordinates, &self.state.speeds);
+        let bodies = body_terms(ex, &system.bodies, system.gravity);
+        let mut loads = Vec::with_capacity(system.loads.len());
+        for load in &system.loads {
+            loads.push(load_terms(ex, system, load, q, u)?);
+        }
+        // Sums of canonical expressions are canonical as they are (`add` collects like
+        // terms).
+        let k_terms: Vec<Id> = bodies.iter().map(|b| b.kinetic_energy).collect();
+        let kinetic = ex.add(&k_terms);
+        let mut potential_parts: Vec<Id> = bodies.iter().map(|b| b.potential_energy).collect();
+        potential_parts.extend(loads.iter().filter_map(|l| l.potential));
+        let potential = ex.add(&potential_parts);
+        let r_terms: Vec<Id> = loads.iter().filter_map(|l| l.dissipation).collect();
+        let dissipation = ex.add(&r_terms);
+        Ok(Energies { bodies, loads, kinetic, potential_parts, potential, dissipation })
+    }
+
+    /// The generalized forces of eq. (10), each load's summed per coordinate.
+    pub(crate) fn generalized_forces(&mut self, loads: &[LoadTerms]) -> Vec<Id> {
+        let ex = &mut self.sys.exprs;
+        (0..self.state.n_coordinates())
+            .map(|i| {
+                let parts: Vec<Id> = loads.iter().map(|l| l.generalized[i]).collect();
+                ex.add(&parts)
+            })
+            .collect()
+    }
+
+    /// Row `i` of `M` and `Fᵢ` from a residual `Σ M_ij u̇_j − Fᵢ` linear in the rates:
+    /// `M_ij = ∂r/∂u̇_j`, `Fᵢ = −r|_{u̇=0}`, canonical.
+    pub(crate) fn split(&mut self, residual: Id) -> (Vec<Id>, Id) {
+        let ex = &mut self.sys.exprs;
+        let zero = ex.zero();
+        let rates = &self.state.speed_rates;
+        let at_rest: HashMap<Id, Id> = rates.iter().map(|&s| (ex.sym(s), zero)).collect();
+        let row = rates
+            .iter()
+            .map(|&a| {
+                let m = ex.diff(residual, a);
+                ex.canonical(m)
+            })
+            .collect();
+        let rest = ex.subs(residual, &at_rest);
+        let f = ex.neg(rest);
+        (row, ex.canonical(f))
+    }
+
+    /// The equations, with `B = ∂F/∂u` where it exists, after the checks every `M` must
+    /// pass (symmetric, positive definite, every coordinate moving some mass).
+    pub(crate) fn finish(
+        mut self,
+        mass_matrix: Vec<Vec<Id>>,
+        forcing: Vec<Id>,
+        generalized_forces: Vec<Id>,
+        energies: Energies,
+        derivation: Derivation,
+    ) -> Result<Equations, MechError> {
+        let inputs: Vec<Symbol> = self.sys.inputs.iter().map(|u| u.symbol).collect();
+        let input_matrix = input_matrix(self.ex(), &forcing, &inputs);
+        let equations = Equations {
+            state: self.state,
+            mass_matrix,
+            forcing,
+            input_matrix,
+            kinetic_energy: energies.kinetic,
+            potential_energy: energies.potential,
+            dissipation: energies.dissipation,
+            generalized_forces,
+            bodies: energies.bodies,
+            loads: energies.loads,
+            derivation,
+            system: self.sys,
+        };
+        crate::check::check(&equations)?;
+        Ok(equations)
+    }
+}
+
+/// `∂F/∂u` when `F` is affine in `u`.
+fn input_matrix(ex: &mut Exprs, forcing: &[Id], inputs: &[Symbol]) -> Option<Vec<Vec<Id>>> {
+    let mut b = Vec::with_capacity(forcing.len());
+    for &f in forcing {
+        let mut row = Vec::with_capacity(inputs.len());
+        for &u in inputs {
+            let d = ex.diff(f, u);
+            let d = ex.canonical(d);
+            if inputs.iter().any(|&w| ex.contains(d, w)) {
+                return None;
+            }
+            row.push(d);
+        }
+        b.push(row);
+    }
+    Some(b)
+}

@@ -1,0 +1,45 @@
+//! The one way from a model file (or its text) to [`Equations`]: load, then derive by the
+//! chosen method, with the failures of either step as one typed error.
+
+use std::path::Path;
+
+use eom_mech::{Equations, MechError, Method, System};
+
+use crate::ModelError;
+
+/// Why a model file did not give equations of motion.
+#[derive(Debug, thiserror::Error)]
+pub enum DeriveError {
+    /// The model file has problems (every diagnostic, rendered with its place).
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The model loads, but the method cannot derive it.
+    #[error("{path}: {source}")]
+    Mech {
+        /// The model file, as given.
+        path: String,
+        /// Why the derivation failed.
+        source: Box<MechError>,
+    },
+}
+
+/// Derives a loaded system by `method`; `path` names the model in the error.
+pub fn derive(system: &System, method: Method, path: &str) -> Result<Equations, DeriveError> {
+    let derived = match method {
+        Method::Lagrange => eom_mech::lagrange(system),
+        Method::Newton => eom_mech::newton(system),
+    };
+    derived.map_err(|e| DeriveError::Mech { path: path.to_string(), source: Box::new(e) })
+}
+
+/// Loads a model file and derives it by `method`.
+pub fn derive_file(path: &Path, method: Method) -> Result<Equations, DeriveError> {
+    let system = crate::load_file(path)?;
+    derive(&system, method, &path.display().to_string())
+}
+
+/// Loads a model from its text (`path` names it in diagnostics) and derives it by `method`.
+pub fn derive_str(source: &str, path: &str, method: Method) -> Result<Equations, DeriveError> {
+    let system = crate::load_str(source, path)?;
+    derive(&system, method, path)
+}
