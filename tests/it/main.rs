@@ -2,6 +2,7 @@
 
 mod generated;
 mod hardening;
+mod layout;
 mod malformed;
 mod models;
 mod newton;
