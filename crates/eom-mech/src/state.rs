@@ -96,7 +96,7 @@ impl State {
 
     /// Whether coordinate `i`'s kinematic equation is `q̇ᵢ = uᵢ` (its rate is a speed of the
     /// state as it is).
-    pub fn is_identity(&self, ex: &Exprs, i: usize) -> bool {
+    fn is_identity(&self, ex: &Exprs, i: usize) -> bool {
         ex.as_sym(self.kinematic[i]) == self.speeds.get(i).copied()
     }
 
@@ -108,7 +108,7 @@ impl State {
 
     /// The name of speed `i`: `<coordinate>_dot` for a coordinate's rate, else the speed's
     /// own name (the names of state columns and of `Dynamics::state_names`).
-    pub fn speed_name(&self, ex: &Exprs, i: usize) -> String {
+    fn speed_name(&self, ex: &Exprs, i: usize) -> String {
         let s = self.speeds[i];
         match ex.symbol_kind(s) {
             SymbolKind::Derivative { of, order: 1 } => format!("{}_dot", ex.symbol_name(of)),

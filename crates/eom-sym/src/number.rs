@@ -3,7 +3,6 @@
 use std::fmt;
 
 use num_bigint::BigInt;
-use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 
@@ -110,7 +109,7 @@ impl Rational {
     }
     /// `self^n` for an integer `n`, or `None` when it is undefined (0^-n) or would exceed
     /// the size bound (so huge exponents stay symbolic instead of exhausting memory).
-    pub fn pow_int(&self, n: i64) -> Option<Rational> {
+    pub(crate) fn pow_int(&self, n: i64) -> Option<Rational> {
         if n == 0 {
             return Some(Rational::one());
         }
@@ -132,7 +131,7 @@ impl Rational {
         Some(Rational(Box::new(if n > 0 { p } else { p.recip() })))
     }
     /// The exact `q`-th root when it exists (`q ≥ 1`), e.g. `(4/9)^(1/2) = 2/3`.
-    pub fn exact_root(&self, q: u32) -> Option<Rational> {
+    pub(crate) fn exact_root(&self, q: u32) -> Option<Rational> {
         if self.is_negative() && q.is_multiple_of(2) {
             return None;
         }
@@ -142,10 +141,6 @@ impl Rational {
                 .then(|| if n.is_negative() { -r } else { r })
         };
         Some(Rational(Box::new(BigRational::new(root(self.0.numer())?, root(self.0.denom())?))))
-    }
-    /// Greatest common divisor of two integers' absolute values (as rationals).
-    pub fn gcd_int(&self, other: &Rational) -> Rational {
-        Rational(Box::new(BigRational::from_integer(self.0.numer().gcd(other.0.numer()))))
     }
 }
 
