@@ -144,3 +144,22 @@ fn the_models_differ_only_by_the_reaction_torque() {
         b.system.exprs.to_text(b.mass_matrix[0][1])
     );
 }
+
+/// Eq. (4), the benchmark model's form `M q̈ = f − [b, 1]ᵀ T`: the torque's column of
+/// the input matrix `B = ∂F/∂T`, in the paper's arrangement (rows φ, x·r), is `−[b, 1]ᵀ`,
+/// derived from the loads each model declares: b = 0 for the torque on the wheel alone
+/// (and for its force couple), b = 1 for the motor whose stator is the rod.
+#[test]
+fn input_matrix_is_eq_4_column() {
+    for (model, b) in [("wheel_rod", 0), ("wheel_rod_couple", 0), ("wheel_rod_motor", 1)] {
+        let mut eq = eom_tests::derive(model);
+        let column = eq.input_matrix.clone().expect("F is affine in T");
+        let ex = &mut eq.system.exprs;
+        let r = ex.parse("r").unwrap();
+        let (x, phi) = (0, 1);
+        let rx = ex.mul2(r, column[x][0]);
+        let paper = [column[phi][0], ex.canonical(rx)];
+        let want = [ex.int(-b), ex.int(-1)];
+        assert_eq!(paper, want, "{model}: [{}, {}]", ex.to_text(paper[0]), ex.to_text(paper[1]));
+    }
+}
