@@ -1,0 +1,141 @@
+//! Bodies: mass, inertia, position and angle, and the check that every coordinate moves one.
+
+use std::collections::HashMap;
+use std::ops::Range;
+
+use eom_mech::Body;
+use eom_sym::{Id, Symbol};
+use toml::Spanned;
+
+use super::{Loader, text};
+use crate::diag::{Diagnostic, line_col};
+use crate::raw::{RawModel, Text};
+use crate::units::Dim;
+
+impl Loader<'_> {
+    pub(super) fn body(
+        &mut self,
+        b: &Spanned<crate::raw::RawBody>,
+        spans: &mut HashMap<String, Range<usize>>,
+    ) {
+        let (span, b) = (b.span(), b.get_ref());
+        let name = b.name.get_ref().clone();
+        if let Some(first) = spans.get(&name) {
+            let (line, _) = line_col(self.src, first.start);
+            self.diags.push(
+                Diagnostic::new(format!("duplicate body `{name}`"), b.name.span())
+                    .help(format!("a body `{name}` is already declared at line {line}")),
+            );
+            return;
+        }
+        spans.insert(name.clone(), b.name.span());
+        // Every missing key is reported, then every expression read.
+        let mut complete = true;
+        if b.mass.is_none() && !self.misspelt_in("mass", &span) {
+            self.diags
+                .push(Diagnostic::new(format!("body `{name}` has no mass"), span.clone()).help(
+                "add `mass = \"...\"`: every body needs a mass (an expression of the parameters)",
+            ));
+        }
+        if b.position.is_none() && !self.misspelt_in("position", &span) {
+            self.diags.push(
+                Diagnostic::new(format!("body `{name}` has no position"), span.clone())
+                    .help("add `position = [\"x\", \"y\"]`: the centre of mass as expressions of the coordinates"),
+            );
+        }
+        if b.inertia.is_some() && b.angle.is_none() && !self.misspelt_in("angle", &span) {
+            self.diags.push(
+                Diagnostic::new(format!("body `{name}` has an inertia but no angle"), span.clone())
+                    .help("add `angle = \"...\"`, or remove the inertia for a point mass"),
+            );
+            complete = false;
+        }
+        let mass = b.mass.as_ref().map(|t| (self.expr(t), t));
+        let inertia = b.inertia.as_ref().map(|t| (self.expr(t), t));
+        let angle = b.angle.as_ref().map(|t| (self.expr(t), t));
+        let position = b
+            .position
+            .as_ref()
+            .map(|p| (self.vector(p, &format!("the position of body `{name}`")), p));
+        let (Some((Some(mass), mass_text)), Some((Some(position), position_text))) =
+            (mass, position)
+        else {
+            return;
+        };
+        let (Some(inertia), Some(angle)) = (lift(inertia), lift(angle)) else { return };
+        if !complete {
+            return;
+        }
+        // Positions, angles, masses and inertias are functions of the configuration.
+        let mut parts = vec![(mass, mass_text, "mass")];
+        parts.extend(inertia.map(|(i, t)| (i, t, "inertia")));
+        parts.extend(angle.map(|(a, t)| (a, t, "angle")));
+        parts
+            .extend(position.iter().zip(position_text.get_ref()).map(|(&p, t)| (p, t, "position")));
+        let mut configuration = true;
+        for (e, t, what) in parts {
+            configuration &=
+                self.expect_configuration(e, t, &format!("the {what} of body `{name}`"));
+        }
+        if !configuration {
+            return;
+        }
+        self.expect_dim(mass, Dim::MASS, mass_text, &format!("the mass of body `{name}`"));
+        if let Some((i, t)) = inertia {
+            self.expect_dim(i, Dim::INERTIA, t, &format!("the inertia of body `{name}`"));
+        }
+        if let Some((a, t)) = angle {
+            self.expect_dim(a, Dim::ONE, t, &format!("the angle of body `{name}`"));
+        }
+        for (axis, t) in position.iter().zip(position_text.get_ref()) {
+            self.expect_dim(*axis, Dim::LENGTH, t, &format!("the position of body `{name}`"));
+        }
+        let _ = self.sys.add_body(Body {
+            name,
+            mass,
+            inertia: inertia.map(|p| p.0),
+            position,
+            angle: angle.map(|p| p.0),
+            description: text(&b.description),
+        });
+    }
+
+    /// A coordinate that no body's position or angle depends on.
+    pub(super) fn check_coordinates_move(&mut self, raw: &RawModel) {
+        if raw.bodies.is_empty() || raw.bodies.len() != self.sys.bodies.len() {
+            return; // no bodies, or a body had errors: the check would only add noise.
+        }
+        let mut roots = Vec::new();
+        for b in &self.sys.bodies {
+            roots.extend(b.position);
+            roots.extend(b.angle);
+        }
+        let ex = &self.sys.exprs;
+        let used: Vec<Symbol> =
+            ex.reachable(&roots).into_iter().filter_map(|id| ex.as_sym(id)).collect();
+        for (c, rc) in self.sys.coordinates.iter().zip(&raw.coordinates) {
+            if !used.contains(&c.symbol) {
+                let d = Diagnostic::new(format!("no body depends on coordinate `{}`", c.name), rc.get_ref().name.span())
+                    .help("use it in a body's position or angle, or remove it: its row of the mass matrix would be zero");
+                self.diags.push(d);
+            }
+        }
+    }
+}
+
+pub(super) fn sorted_names(bodies: &HashMap<String, Range<usize>>) -> String {
+    let mut names: Vec<&String> = bodies.keys().collect();
+    names.sort();
+    names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+}
+
+/// `Some(None)` for a key not given, `Some(Some(..))` for one read, `None` for one whose
+/// expression has an error.
+#[allow(clippy::option_option)]
+fn lift(x: Option<(Option<Id>, &Text)>) -> Option<Option<(Id, &Text)>> {
+    match x {
+        None => Some(None),
+        Some((Some(e), t)) => Some(Some((e, t))),
+        Some((None, _)) => None,
+    }
+}

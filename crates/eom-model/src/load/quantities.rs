@@ -1,0 +1,170 @@
+//! Parameters, coordinates, inputs and definitions: names, units and dimensions.
+
+use eom_sym::Id;
+use toml::Spanned;
+
+use super::{Loader, text};
+use crate::diag::{Diagnostic, line_col};
+use crate::names::{RESERVED, is_identifier};
+use crate::raw::{RawDefinition, RawModel, RawParameter, Text};
+use crate::units::{Dim, parse_unit};
+
+impl Loader<'_> {
+    /// Validates and records a new name; `None` if it is unusable.
+    pub(super) fn declare_name(&mut self, t: &Text, what: &str) -> Option<String> {
+        let name = t.get_ref().clone();
+        if !is_identifier(&name) {
+            self.diags.push(
+                Diagnostic::new(format!("`{name}` is not a valid {what} name"), t.span())
+                    .help("names are letters, digits and underscores, starting with a letter"),
+            );
+            return None;
+        }
+        if RESERVED.contains(&name.as_str()) {
+            self.diags.push(
+                Diagnostic::new(format!("{what} `{name}` shadows the function `{name}`"), t.span())
+                    .help(format!("rename it; {} are reserved for functions", RESERVED.join(", "))),
+            );
+            return None;
+        }
+        if let Some(first) = self.declared.get(&name) {
+            let (line, col) = line_col(self.src, first.start);
+            self.diags.push(
+                Diagnostic::new(format!("duplicate name `{name}`"), t.span())
+                    .help(format!("`{name}` is first declared at line {line}, column {col}")),
+            );
+            return None;
+        }
+        self.declared.insert(name.clone(), t.span());
+        self.known.push(name.clone());
+        Some(name)
+    }
+
+    pub(super) fn unit(&mut self, t: Option<&Text>) -> Option<(String, Dim)> {
+        let t = t?;
+        match parse_unit(t.get_ref()) {
+            Ok(d) => Some((t.get_ref().clone(), d)),
+            Err(e) => {
+                let written = t.get_ref().trim();
+                let (what, hint) =
+                    e.split_once("; ").map_or((e.as_str(), None), |(w, h)| (w, Some(h)));
+                let message = if what == format!("unknown unit `{written}`") {
+                    what.to_string()
+                } else {
+                    format!("invalid unit `{written}`: {what}")
+                };
+                let help = hint.map_or_else(
+                    || "a unit multiplies kg, m, s, N, J, W, Hz, Pa, rad or 1, with integer powers, and divides with `/`: e.g. `kg m^2`, `m/s^2`, `N m`".to_string(),
+                    str::to_string,
+                );
+                self.diags.push(Diagnostic::new(message, t.span()).help(help));
+                None
+            }
+        }
+    }
+
+    pub(super) fn record_dim(&mut self, id: Id, unit: Option<(String, Dim)>) {
+        if let (Some(s), Some((_, d))) = (self.sys.exprs.as_sym(id), unit) {
+            self.dims.insert(s, d);
+        }
+    }
+
+    /// The `[[parameters]]`: names, values and units.
+    pub(super) fn parameters(&mut self, parameters: &[Spanned<RawParameter>]) {
+        for p in parameters {
+            let p = p.get_ref();
+            let value = *p.value.get_ref();
+            if !value.is_finite() {
+                self.diags.push(
+                    Diagnostic::new(
+                        format!("the value of `{}` is not a finite number", p.name.get_ref()),
+                        p.value.span(),
+                    )
+                    .help("a parameter's value is a finite number in SI units"),
+                );
+            }
+            if let Some(name) = self.declare_name(&p.name, "parameter") {
+                let unit = self.unit(p.unit.as_ref());
+                let description = text(&p.description);
+                match self.sys.add_parameter(
+                    &name,
+                    value,
+                    unit.as_ref().map_or("", |u| u.0.as_str()),
+                    &description,
+                ) {
+                    Ok(id) => self.record_dim(id, unit),
+                    Err(e) => self.error(e.to_string(), p.name.span()),
+                }
+            }
+        }
+    }
+
+    /// The `[[coordinates]]` and `[[inputs]]`: names and units.
+    pub(super) fn coordinates_and_inputs(&mut self, raw: &RawModel) {
+        for (list, what) in [(&raw.coordinates, "coordinate"), (&raw.inputs, "input")] {
+            for c in list {
+                let c = c.get_ref();
+                if let Some(name) = self.declare_name(&c.name, what) {
+                    let unit = self.unit(c.unit.as_ref());
+                    let u = unit.as_ref().map_or("", |u| u.0.as_str());
+                    let description = text(&c.description);
+                    let r = if what == "coordinate" {
+                        self.sys.add_coordinate(&name, u, &description)
+                    } else {
+                        self.sys.add_input(&name, u, &description)
+                    };
+                    match r {
+                        Ok(id) => self.record_dim(id, unit),
+                        Err(e) => self.error(e.to_string(), c.name.span()),
+                    }
+                }
+            }
+        }
+    }
+
+    /// The `[[definitions]]`, each in terms of the names above it.
+    pub(super) fn definitions(&mut self, definitions: &[Spanned<RawDefinition>]) {
+        for d in definitions {
+            let d = d.get_ref();
+            self.current = Some(d.name.get_ref().clone());
+            let value = self.expr(&d.value);
+            self.current = None;
+            let declared = self.declare_name(&d.name, "definition");
+            if let (Some(name), None) = (&declared, value) {
+                self.broken.insert(name.clone());
+            }
+            if let Some(name) = declared
+                && let Some(value) = value
+            {
+                if let Some(unit) = self.unit(d.unit.as_ref()) {
+                    self.expect_dim(
+                        value,
+                        unit.1,
+                        &d.value,
+                        &format!("the value of definition `{name}`"),
+                    );
+                } else {
+                    self.check_consistent(value, &d.value, &format!("definition `{name}`"));
+                }
+                self.defs.insert(name.clone(), value);
+                let _ = self.sys.add_definition(&name, value, &text(&d.description));
+            }
+        }
+    }
+
+    /// The gravitational acceleration, zero if not given.
+    pub(super) fn gravity(&mut self, gravity: Option<&Spanned<Vec<Text>>>) {
+        let zero = self.sys.exprs.zero();
+        let gravity = match gravity {
+            Some(g) => self.vector(g, "gravity").map(|[gx, gy]| {
+                self.expect_dim(gx, Dim::ACCELERATION, &g.get_ref()[0], "gravity");
+                self.expect_dim(gy, Dim::ACCELERATION, &g.get_ref()[1], "gravity");
+                [gx, gy]
+            }),
+            None => Some([zero, zero]),
+        };
+        if let Some(g) = gravity {
+            self.sys.set_gravity(g);
+        }
+    }
+}
