@@ -1,26 +1,21 @@
-//! Bodies: mass, inertia, position and angle, and the check that every coordinate moves one.
-
-use std::collections::HashMap;
-use std::ops::Range;
+//! Bodies: mass, inertia, position and angle; a body named in a load or a contact; the check
+//! that every coordinate moves a body.
 
 use eom_mech::Body;
-use eom_sym::{Id, Symbol};
+use eom_sym::Symbol;
 use toml::Spanned;
 
 use super::{Loader, text};
 use crate::diag::{Diagnostic, line_col};
-use crate::raw::{RawModel, Text};
+use crate::names::nearest;
+use crate::raw::{RawBody, RawModel, Text};
 use crate::units::Dim;
 
 impl Loader<'_> {
-    pub(super) fn body(
-        &mut self,
-        b: &Spanned<crate::raw::RawBody>,
-        spans: &mut HashMap<String, Range<usize>>,
-    ) {
+    pub(super) fn body(&mut self, b: &Spanned<RawBody>) {
         let (span, b) = (b.span(), b.get_ref());
         let name = b.name.get_ref().clone();
-        if let Some(first) = spans.get(&name) {
+        if let Some(first) = self.bodies.get(&name) {
             let (line, _) = line_col(self.src, first.start);
             self.diags.push(
                 Diagnostic::new(format!("duplicate body `{name}`"), b.name.span())
@@ -28,19 +23,23 @@ impl Loader<'_> {
             );
             return;
         }
-        spans.insert(name.clone(), b.name.span());
+        self.bodies.insert(name.clone(), b.name.span());
         // Every missing key is reported, then every expression read.
         let mut complete = true;
         if b.mass.is_none() && !self.misspelt_in("mass", &span) {
-            self.diags
-                .push(Diagnostic::new(format!("body `{name}` has no mass"), span.clone()).help(
-                "add `mass = \"...\"`: every body needs a mass (an expression of the parameters)",
-            ));
+            self.diags.push(
+                Diagnostic::new(format!("body `{name}` has no mass"), span.clone()).help(
+                    "add `mass = \"...\"`: every body needs a mass (an expression of the \
+                     parameters)",
+                ),
+            );
         }
         if b.position.is_none() && !self.misspelt_in("position", &span) {
             self.diags.push(
-                Diagnostic::new(format!("body `{name}` has no position"), span.clone())
-                    .help("add `position = [\"x\", \"y\"]`: the centre of mass as expressions of the coordinates"),
+                Diagnostic::new(format!("body `{name}` has no position"), span.clone()).help(
+                    "add `position = [\"x\", \"y\"]`: the centre of mass as expressions of the \
+                     coordinates",
+                ),
             );
         }
         if b.inertia.is_some() && b.angle.is_none() && !self.misspelt_in("angle", &span) {
@@ -62,10 +61,12 @@ impl Loader<'_> {
         else {
             return;
         };
-        let (Some(inertia), Some(angle)) = (lift(inertia), lift(angle)) else { return };
-        if !complete {
+        // An inertia or an angle whose expression has an error (reported).
+        if !complete || [inertia, angle].iter().any(|x| matches!(x, Some((None, _)))) {
             return;
         }
+        let inertia = inertia.and_then(|(i, t)| Some((i?, t)));
+        let angle = angle.and_then(|(a, t)| Some((a?, t)));
         // Positions, angles, masses and inertias are functions of the configuration.
         let mut parts = vec![(mass, mass_text, "mass")];
         parts.extend(inertia.map(|(i, t)| (i, t, "inertia")));
@@ -100,6 +101,28 @@ impl Loader<'_> {
         });
     }
 
+    /// The body that `t` names, which must be declared; an unknown name is reported, with the
+    /// nearest body.
+    pub(super) fn body_named(&mut self, t: &Text) -> Option<String> {
+        let name = t.get_ref();
+        if self.bodies.contains_key(name) {
+            return Some(name.clone());
+        }
+        let hint = nearest(name, self.bodies.keys().map(String::as_str)).map_or_else(
+            || format!("bodies are {}", self.body_list()),
+            |n| format!("did you mean `{n}`?"),
+        );
+        self.diags.push(Diagnostic::new(format!("no body named `{name}`"), t.span()).help(hint));
+        None
+    }
+
+    /// The names of the bodies declared, sorted, for hints.
+    pub(super) fn body_list(&self) -> String {
+        let mut names: Vec<&String> = self.bodies.keys().collect();
+        names.sort();
+        names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+    }
+
     /// A coordinate that no body's position or angle depends on.
     pub(super) fn check_coordinates_move(&mut self, raw: &RawModel) {
         if raw.bodies.is_empty() || raw.bodies.len() != self.sys.bodies.len() {
@@ -115,27 +138,13 @@ impl Loader<'_> {
             ex.reachable(&roots).into_iter().filter_map(|id| ex.as_sym(id)).collect();
         for (c, rc) in self.sys.coordinates.iter().zip(&raw.coordinates) {
             if !used.contains(&c.symbol) {
-                let d = Diagnostic::new(format!("no body depends on coordinate `{}`", c.name), rc.get_ref().name.span())
-                    .help("use it in a body's position or angle, or remove it: its row of the mass matrix would be zero");
+                let message = format!("no body depends on coordinate `{}`", c.name);
+                let d = Diagnostic::new(message, rc.get_ref().name.span()).help(
+                    "use it in a body's position or angle, or remove it: its row of the mass \
+                     matrix would be zero",
+                );
                 self.diags.push(d);
             }
         }
-    }
-}
-
-pub(super) fn sorted_names(bodies: &HashMap<String, Range<usize>>) -> String {
-    let mut names: Vec<&String> = bodies.keys().collect();
-    names.sort();
-    names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
-}
-
-/// `Some(None)` for a key not given, `Some(Some(..))` for one read, `None` for one whose
-/// expression has an error.
-#[allow(clippy::option_option)]
-fn lift(x: Option<(Option<Id>, &Text)>) -> Option<Option<(Id, &Text)>> {
-    match x {
-        None => Some(None),
-        Some((Some(e), t)) => Some(Some((e, t))),
-        Some((None, _)) => None,
     }
 }

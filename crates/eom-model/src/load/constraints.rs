@@ -13,14 +13,26 @@ use crate::names::{RESERVED, is_identifier};
 use crate::raw::Text;
 use crate::units::Dim;
 
+/// The components of the reaction of a kind of joint or contact.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub(super) struct Reactions {
+    /// One per component; the default names are `F_<name>_<axis>`.
+    pub(super) axes: &'static [&'static str],
+    /// What the components are, for the hint when the wrong number of names is given.
+    pub(super) meaning: &'static str,
+}
+
 impl Loader<'_> {
-    /// A joint or contact name: an identifier (its reactions are named after it), new.
+    /// A joint or contact name (`what`: which): an identifier (its reactions are named after
+    /// it), new.
     pub(super) fn constraint_name(&mut self, t: &Text, what: &str) -> Option<String> {
         let name = t.get_ref().clone();
         if !is_identifier(&name) {
             self.diags.push(
-                Diagnostic::new(format!("`{name}` is not a valid {what} name"), t.span())
-                    .help("names are letters, digits and underscores, starting with a letter; the default reaction names are made of it"),
+                Diagnostic::new(format!("`{name}` is not a valid {what} name"), t.span()).help(
+                    "names are letters, digits and underscores, starting with a letter; the \
+                     default reaction names are made of it",
+                ),
             );
             return None;
         }
@@ -63,10 +75,9 @@ impl Loader<'_> {
         given: Option<&Spanned<Vec<Text>>>,
         name_t: &Text,
         what: &str,
-        axes: &[&str],
-        meaning: &str,
+        reactions: Reactions,
     ) -> Option<Vec<ReactionComponent>> {
-        let name = name_t.get_ref();
+        let (name, axes) = (name_t.get_ref(), reactions.axes);
         let items: Vec<(ReactionComponent, Range<usize>, bool)> = match given {
             Some(r) => {
                 if r.get_ref().len() != axes.len() {
@@ -80,7 +91,7 @@ impl Loader<'_> {
                             ),
                             r.span(),
                         )
-                        .help(format!("name {meaning}")),
+                        .help(format!("name {}", reactions.meaning)),
                     );
                     return None;
                 }
@@ -103,7 +114,9 @@ impl Loader<'_> {
             let problem = if !is_identifier(n) {
                 Some((
                     format!("`{n}` is not a valid reaction name"),
-                    "a reaction is a name (letters, digits and underscores, starting with a letter), optionally with a leading `-` when the force component is minus it".to_string(),
+                    "a reaction is a name (letters, digits and underscores, starting with a \
+                     letter), optionally with a leading `-` when the force component is minus it"
+                        .to_string(),
                 ))
             } else if RESERVED.contains(&n.as_str()) {
                 Some((
@@ -120,7 +133,8 @@ impl Loader<'_> {
             if let Some((message, mut help)) = problem {
                 if !written {
                     help = format!(
-                        "{help}; the default reaction names of {what} are taken: give them with `reactions = [...]`"
+                        "{help}; the default reaction names of {what} are taken: give them with \
+                         `reactions = [...]`"
                     );
                 }
                 self.diags.push(Diagnostic::new(message, span.clone()).help(help));
@@ -148,45 +162,64 @@ impl Loader<'_> {
                     None => continue,
                 },
             };
-            let (message, help) = match e {
-                MechError::JointInconsistent { joint, point_velocity, bodies, .. } => {
-                    let names: Vec<&str> = bodies.iter().map(|b| b.0.as_str()).collect();
-                    let speeds: Vec<String> =
-                        bodies.iter().map(|(b, v)| format!("{b}'s material point there with [{v}]")).collect();
-                    (
-                        format!(
-                            "joint `{joint}` contradicts the kinematics: its point does not move with {}",
-                            names.join(" nor with ")
-                        ),
-                        format!(
-                            "the point moves with velocity [{point_velocity}], {}; a joint's point is where both its bodies are, e.g. the rod's pivoted end on the wheel's axle",
-                            speeds.join(", ")
-                        ),
-                    )
-                }
-                MechError::ContactSlips { contact, body, what, velocity } => (
-                    format!("contact `{contact}` contradicts the kinematics: the material point of body `{body}` there moves with velocity [{velocity}]"),
-                    format!(
-                        "{what}; check the point (below a wheel's centre) and the rolling constraint, e.g. a definition `psi = -x/r` as the wheel's angle"
-                    ),
-                ),
-                MechError::ContactLeavesGround { contact, height } => (
-                    format!("contact `{contact}`: the contact point's height `{height}` changes with the motion"),
-                    "the ground is flat: the contact point's y must be constant, e.g. `-r` under a wheel whose centre is at height 0".to_string(),
-                ),
-                MechError::ForceOffBody { load, body, point_velocity, body_velocity } => (
-                    format!("force `{load}` acts on body `{body}` at a point that does not move with it"),
-                    format!(
-                        "the point moves with velocity [{point_velocity}], the body's material point there with [{body_velocity}]; give the point as a point of the body, e.g. its centre of mass"
-                    ),
-                ),
-                other => (other.to_string(), String::new()),
-            };
+            let (message, help) = kinematics_diagnostic(e);
             let mut d = Diagnostic::new(message, span);
             if !help.is_empty() {
                 d = d.help(help);
             }
             self.diags.push(d);
         }
+    }
+}
+
+/// The message and the hint (empty: none) of a kinematic check that failed.
+fn kinematics_diagnostic(e: MechError) -> (String, String) {
+    match e {
+        MechError::JointInconsistent { joint, point_velocity, bodies, .. } => {
+            let names: Vec<&str> = bodies.iter().map(|b| b.0.as_str()).collect();
+            let speeds: Vec<String> = bodies
+                .iter()
+                .map(|(b, v)| format!("{b}'s material point there with [{v}]"))
+                .collect();
+            (
+                format!(
+                    "joint `{joint}` contradicts the kinematics: its point does not move with {}",
+                    names.join(" nor with ")
+                ),
+                format!(
+                    "the point moves with velocity [{point_velocity}], {}; a joint's point is \
+                     where both its bodies are, e.g. the rod's pivoted end on the wheel's axle",
+                    speeds.join(", ")
+                ),
+            )
+        }
+        MechError::ContactSlips { contact, body, what, velocity } => (
+            format!(
+                "contact `{contact}` contradicts the kinematics: the material point of body \
+                 `{body}` there moves with velocity [{velocity}]"
+            ),
+            format!(
+                "{what}; check the point (below a wheel's centre) and the rolling constraint, \
+                 e.g. a definition `psi = -x/r` as the wheel's angle"
+            ),
+        ),
+        MechError::ContactLeavesGround { contact, height } => (
+            format!(
+                "contact `{contact}`: the contact point's height `{height}` changes with the \
+                 motion"
+            ),
+            "the ground is flat: the contact point's y must be constant, e.g. `-r` under a wheel \
+             whose centre is at height 0"
+                .to_string(),
+        ),
+        MechError::ForceOffBody { load, body, point_velocity, body_velocity } => (
+            format!("force `{load}` acts on body `{body}` at a point that does not move with it"),
+            format!(
+                "the point moves with velocity [{point_velocity}], the body's material point \
+                 there with [{body_velocity}]; give the point as a point of the body, e.g. its \
+                 centre of mass"
+            ),
+        ),
+        other => (other.to_string(), String::new()),
     }
 }

@@ -1,88 +1,95 @@
-//! Contacts of bodies with the flat ground.
-
-use std::collections::HashMap;
-use std::ops::Range;
+//! Contacts of bodies with the flat ground. A kind of contact is one entry of
+//! [`ContactType`].
 
 use eom_mech::{Contact, ContactKind};
 use toml::Spanned;
 
-use super::bodies::sorted_names;
+use super::constraints::Reactions;
+use super::kinds::{Kind, keys, kinds};
 use super::{Loader, text};
-use crate::diag::Diagnostic;
-use crate::names::nearest;
 use crate::raw::RawContact;
 
-/// The `type`s a contact may have.
-pub(super) const CONTACT_TYPES: [&str; 2] = ["rolling", "sliding"];
+keys![
+    ContactKey,
+    RawContact,
+    Body(body, "add `body = \"...\"`: the body that touches the ground"),
+    Point(
+        point,
+        "add `point = [\"x\", \"y\"]`: where the body touches the ground, e.g. `[\"x\", \"-r\"]` \
+         under a wheel"
+    ),
+    Reactions(reactions),
+];
+
+/// One kind of contact: its `type`, its keys, what it transmits and what builds it.
+struct ContactEntry {
+    kind: ContactType,
+    name: &'static str,
+    required: &'static [ContactKey],
+    optional: &'static [ContactKey],
+    reactions: Reactions,
+    /// Builds the kind of a contact whose keys are checked from the keys of its own (the
+    /// body, point and reactions of every contact are read before). `None` when there are
+    /// errors (reported).
+    build: fn(&mut Loader<'_>, &Spanned<RawContact>) -> Option<ContactKind>,
+}
+
+kinds![
+    ContactType,
+    ContactKey,
+    "contact",
+    ContactEntry,
+    ContactEntry {
+        kind: ContactType::Rolling,
+        name: "rolling",
+        required: &[ContactKey::Body, ContactKey::Point],
+        optional: &[ContactKey::Reactions],
+        reactions: Reactions {
+            axes: &["t", "n"],
+            meaning: "the tangential (along x) and normal (along y) forces of the ground on the \
+                      body, e.g. `[\"F_T\", \"F_N\"]`"
+        },
+        build: rolling
+    },
+    ContactEntry {
+        kind: ContactType::Sliding,
+        name: "sliding",
+        required: &[ContactKey::Body, ContactKey::Point],
+        optional: &[ContactKey::Reactions],
+        reactions: Reactions {
+            axes: &["n"],
+            meaning: "the normal force of the ground on the body, e.g. `[\"F_N\"]`"
+        },
+        build: sliding
+    },
+];
+
+/// Rolling without slip: the body's material point at the contact is at rest; static
+/// friction along the ground and a normal force. No keys of its own.
+fn rolling(_: &mut Loader<'_>, _: &Spanned<RawContact>) -> Option<ContactKind> {
+    Some(ContactKind::Rolling)
+}
+
+/// Frictionless sliding: the contact point does not leave the ground; a normal force only.
+/// No keys of its own.
+fn sliding(_: &mut Loader<'_>, _: &Spanned<RawContact>) -> Option<ContactKind> {
+    Some(ContactKind::Sliding)
+}
 
 impl Loader<'_> {
-    pub(super) fn contact(
-        &mut self,
-        c: &Spanned<RawContact>,
-        bodies: &HashMap<String, Range<usize>>,
-    ) {
-        let (span, c) = (c.span(), c.get_ref());
-        let kind = match c.kind.get_ref().as_str() {
-            "rolling" => Some(ContactKind::Rolling),
-            "sliding" => Some(ContactKind::Sliding),
-            other => {
-                let help = match nearest(other, CONTACT_TYPES) {
-                    Some(n) => format!(
-                        "did you mean `{n}`? contact types are {}",
-                        CONTACT_TYPES.join(", ")
-                    ),
-                    None => format!("contact types are {}", CONTACT_TYPES.join(", ")),
-                };
-                self.diags.push(
-                    Diagnostic::new(format!("unknown contact type `{other}`"), c.kind.span())
-                        .help(help),
-                );
-                None
-            }
-        };
-        let name = self.constraint_name(&c.name, "contact");
+    pub(super) fn contact(&mut self, table: &Spanned<RawContact>) {
+        let c = table.get_ref();
+        let kind = self.kind::<ContactType>(&c.kind);
+        let name = self.constraint_name(&c.name, ContactType::NOUN);
         let what = format!("contact `{}`", c.name.get_ref());
-        if c.body.is_none() && !self.misspelt_in("body", &span) {
-            self.diags.push(
-                Diagnostic::new(format!("{what} has no `body`"), span.clone())
-                    .help("add `body = \"...\"`: the body that touches the ground"),
-            );
-        }
-        if c.point.is_none() && !self.misspelt_in("point", &span) {
-            self.diags.push(
-                Diagnostic::new(format!("{what} has no `point`"), span.clone())
-                    .help("add `point = [\"x\", \"y\"]`: where the body touches the ground, e.g. `[\"x\", \"-r\"]` under a wheel"),
-            );
-        }
-        let body = c.body.as_ref().and_then(|t| {
-            let name = t.get_ref();
-            if bodies.contains_key(name) {
-                return Some(name.clone());
-            }
-            let hint = nearest(name, bodies.keys().map(String::as_str)).map_or_else(
-                || format!("bodies are {}", sorted_names(bodies)),
-                |n| format!("did you mean `{n}`?"),
-            );
-            self.diags
-                .push(Diagnostic::new(format!("no body named `{name}`"), t.span()).help(hint));
-            None
-        });
+        let keys = self.check_keys(kind, table, &what);
+        let body = c.body.as_ref().and_then(|t| self.body_named(t));
         let point = c.point.as_ref().and_then(|p| self.constraint_point(p, &what));
-        let (axes, meaning): (&[&str], &str) = match kind {
-            Some(ContactKind::Sliding) => {
-                (&["n"], "the normal force of the ground on the body, e.g. `[\"F_N\"]`")
-            }
-            _ => (
-                &["t", "n"],
-                "the tangential (along x) and normal (along y) forces of the ground on the body, e.g. `[\"F_T\", \"F_N\"]`",
-            ),
-        };
-        let reactions = match kind {
-            Some(_) => self.reaction_list(c.reactions.as_ref(), &c.name, &what, axes, meaning),
-            None => None,
-        };
-        let (Some(kind), Some(name), Some(body), Some(point), Some(reactions)) =
-            (kind, name, body, point, reactions)
+        let reactions = ContactType::agreed(kind, |k| k.entry().reactions)
+            .and_then(|r| self.reaction_list(c.reactions.as_ref(), &c.name, &what, r));
+        let kind = kind.and_then(|k| (k.entry().build)(self, table));
+        let (true, Some(kind), Some(name), Some(body), Some(point), Some(reactions)) =
+            (keys, kind, name, body, point, reactions)
         else {
             return;
         };

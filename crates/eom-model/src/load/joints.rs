@@ -1,65 +1,83 @@
-//! Joints between two bodies, or a body and the ground.
-
-use std::collections::HashMap;
-use std::ops::Range;
+//! Joints between two bodies, or a body and the ground. A kind of joint is one entry of
+//! [`JointType`].
 
 use eom_mech::{Joint, JointKind};
 use toml::Spanned;
 
-use super::bodies::sorted_names;
+use super::constraints::Reactions;
+use super::kinds::{Kind, keys, kinds};
 use super::{Loader, text};
 use crate::diag::Diagnostic;
 use crate::names::nearest;
 use crate::raw::{RawJoint, Text};
 
-/// The `type`s a joint may have.
-pub(super) const JOINT_TYPES: [&str; 1] = ["revolute"];
+keys![
+    JointKey,
+    RawJoint,
+    Bodies(
+        bodies,
+        "add `bodies = [\"first\", \"second\"]`: the two bodies it joins, or `\"ground\"` and a \
+         body for a pivot fixed in the world"
+    ),
+    Point(
+        point,
+        "add `point = [\"x\", \"y\"]`: where the joint is, as expressions of the coordinates"
+    ),
+    Reactions(reactions),
+];
+
+/// One kind of joint: its `type`, its keys, what it transmits and what builds it.
+struct JointEntry {
+    kind: JointType,
+    name: &'static str,
+    required: &'static [JointKey],
+    optional: &'static [JointKey],
+    reactions: Reactions,
+    /// Builds the kind of a joint whose keys are checked from the keys of its own (the
+    /// bodies, point and reactions of every joint are read before). `None` when there are
+    /// errors (reported).
+    build: fn(&mut Loader<'_>, &Spanned<RawJoint>) -> Option<JointKind>,
+}
+
+kinds![
+    JointType,
+    JointKey,
+    "joint",
+    JointEntry,
+    JointEntry {
+        kind: JointType::Revolute,
+        name: "revolute",
+        required: &[JointKey::Bodies, JointKey::Point],
+        optional: &[JointKey::Reactions],
+        reactions: Reactions {
+            axes: &["x", "y"],
+            meaning: "the x and y components of the force the first body exerts on the second, \
+                      e.g. `[\"F_x\", \"F_y\"]`"
+        },
+        build: revolute
+    },
+];
+
+/// A pin, an axle: the point is common to both bodies; it transmits a force and no torque,
+/// and has no keys of its own.
+fn revolute(_: &mut Loader<'_>, _: &Spanned<RawJoint>) -> Option<JointKind> {
+    Some(JointKind::Revolute)
+}
 
 impl Loader<'_> {
-    pub(super) fn joint(&mut self, j: &Spanned<RawJoint>, bodies: &HashMap<String, Range<usize>>) {
-        let (span, j) = (j.span(), j.get_ref());
-        let kind = match j.kind.get_ref().as_str() {
-            "revolute" => Some(JointKind::Revolute),
-            other => {
-                let help = match nearest(other, JOINT_TYPES) {
-                    Some(n) => {
-                        format!("did you mean `{n}`? joint types are {}", JOINT_TYPES.join(", "))
-                    }
-                    None => format!("joint types are {}", JOINT_TYPES.join(", ")),
-                };
-                self.diags.push(
-                    Diagnostic::new(format!("unknown joint type `{other}`"), j.kind.span())
-                        .help(help),
-                );
-                None
-            }
-        };
-        let name = self.constraint_name(&j.name, "joint");
+    pub(super) fn joint(&mut self, table: &Spanned<RawJoint>) {
+        let j = table.get_ref();
+        let kind = self.kind::<JointType>(&j.kind);
+        let name = self.constraint_name(&j.name, JointType::NOUN);
         let what = format!("joint `{}`", j.name.get_ref());
-        if j.bodies.is_none() && !self.misspelt_in("bodies", &span) {
-            self.diags.push(
-                Diagnostic::new(format!("{what} has no `bodies`"), span.clone()).help(
-                    "add `bodies = [\"first\", \"second\"]`: the two bodies it joins, or `\"ground\"` and a body for a pivot fixed in the world",
-                ),
-            );
-        }
-        if j.point.is_none() && !self.misspelt_in("point", &span) {
-            self.diags.push(
-                Diagnostic::new(format!("{what} has no `point`"), span.clone())
-                    .help("add `point = [\"x\", \"y\"]`: where the joint is, as expressions of the coordinates"),
-            );
-        }
-        let pair = j.bodies.as_ref().and_then(|b| self.joint_bodies(b, bodies, &what));
+        let keys = self.check_keys(kind, table, &what);
+        let pair = j.bodies.as_ref().and_then(|b| self.joint_bodies(b, &what));
         let point = j.point.as_ref().and_then(|p| self.constraint_point(p, &what));
-        let reactions = self.reaction_list(
-            j.reactions.as_ref(),
-            &j.name,
-            &what,
-            &["x", "y"],
-            "the x and y components of the force the first body exerts on the second, e.g. `[\"F_x\", \"F_y\"]`",
-        );
-        let (Some(kind), Some(name), Some(pair), Some(point), Some(reactions)) =
-            (kind, name, pair, point, reactions)
+        let reactions = JointType::agreed(kind, |k| k.entry().reactions)
+            .and_then(|r| self.reaction_list(j.reactions.as_ref(), &j.name, &what, r));
+        let kind = kind.and_then(|k| (k.entry().build)(self, table));
+        let (true, Some(kind), Some(name), Some(pair), Some(point), Some(reactions)) =
+            (keys, kind, name, pair, point, reactions)
         else {
             return;
         };
@@ -73,7 +91,7 @@ impl Loader<'_> {
             kind,
             bodies: pair,
             point,
-            reactions: [reactions[0].clone(), reactions[1].clone()],
+            reactions: reactions.try_into().expect("a planar joint's reaction has two components"),
         };
         match self.sys.add_joint(joint) {
             Ok(()) => self.joint_points.push(j.point.as_ref().expect("given").span()),
@@ -82,12 +100,7 @@ impl Loader<'_> {
     }
 
     /// The two bodies of a joint; `None` in the pair is the ground.
-    fn joint_bodies(
-        &mut self,
-        b: &Spanned<Vec<Text>>,
-        bodies: &HashMap<String, Range<usize>>,
-        what: &str,
-    ) -> Option<[Option<String>; 2]> {
+    fn joint_bodies(&mut self, b: &Spanned<Vec<Text>>, what: &str) -> Option<[Option<String>; 2]> {
         let items = b.get_ref();
         if items.len() != 2 {
             self.diags.push(
@@ -104,24 +117,19 @@ impl Loader<'_> {
         for (slot, t) in out.iter_mut().zip(items) {
             let name = t.get_ref();
             if name == "ground" {
-                if bodies.contains_key(name) {
-                    self.diags.push(
-                        Diagnostic::new("`ground` is ambiguous here", t.span())
-                            .help("in a joint `ground` is the fixed world, but the model also has a body named `ground`: rename the body"),
-                    );
+                if self.bodies.contains_key(name) {
+                    self.diags.push(Diagnostic::new("`ground` is ambiguous here", t.span()).help(
+                        "in a joint `ground` is the fixed world, but the model also has a \
+                             body named `ground`: rename the body",
+                    ));
                     ok = false;
                 }
                 continue;
             }
-            if !bodies.contains_key(name) {
-                let names = bodies.keys().map(String::as_str).chain(["ground"]);
+            if !self.bodies.contains_key(name) {
+                let names = self.bodies.keys().map(String::as_str).chain(["ground"]);
                 let hint = nearest(name, names).map_or_else(
-                    || {
-                        format!(
-                            "bodies are {}, and `ground` is the fixed world",
-                            sorted_names(bodies)
-                        )
-                    },
+                    || format!("bodies are {}, and `ground` is the fixed world", self.body_list()),
                     |n| format!("did you mean `{n}`?"),
                 );
                 self.diags

@@ -6,6 +6,7 @@ mod contacts;
 mod dims;
 mod expr;
 mod joints;
+mod kinds;
 mod loads;
 mod quantities;
 mod read;
@@ -60,7 +61,7 @@ struct Loader<'a> {
     src: &'a str,
     diags: Vec<Diagnostic>,
     sys: System,
-    /// Named definitions: name → (value, span of the name).
+    /// Named definitions: name → value.
     defs: HashMap<String, Id>,
     /// Where each name was declared, for duplicate diagnostics.
     declared: HashMap<String, Range<usize>>,
@@ -78,6 +79,8 @@ struct Loader<'a> {
     all_definitions: Vec<(String, Range<usize>)>,
     /// Every body name of the file, for the hint when an expression names a body.
     body_names: Vec<String>,
+    /// The bodies declared so far (the first of each name), and where their names are.
+    bodies: HashMap<String, Range<usize>>,
     /// The span of the point of each force load in `sys.loads`, by its index there.
     load_points: Vec<(usize, Range<usize>)>,
     /// The span of the point of each joint in `sys.joints`, in order.
@@ -114,6 +117,7 @@ impl<'a> Loader<'a> {
                 .map(|d| (d.get_ref().name.get_ref().clone(), d.get_ref().name.span()))
                 .collect(),
             body_names: raw.bodies.iter().map(|b| b.get_ref().name.get_ref().clone()).collect(),
+            bodies: HashMap::new(),
             load_points: Vec::new(),
             joint_points: Vec::new(),
             contact_points: Vec::new(),
@@ -135,8 +139,14 @@ impl<'a> Loader<'a> {
     fn run(&mut self, raw: &RawModel) {
         if !is_snake_case(raw.name.get_ref()) {
             self.diags.push(
-                Diagnostic::new(format!("model name `{}` is not snake_case", raw.name.get_ref()), raw.name.span())
-                    .help("use lowercase letters, digits and underscores, starting with a letter, e.g. `wheel_rod`"),
+                Diagnostic::new(
+                    format!("model name `{}` is not snake_case", raw.name.get_ref()),
+                    raw.name.span(),
+                )
+                .help(
+                    "use lowercase letters, digits and underscores, starting with a letter, \
+                     e.g. `wheel_rod`",
+                ),
             );
         }
         self.parameters(&raw.parameters);
@@ -150,9 +160,8 @@ impl<'a> Loader<'a> {
         }
         self.definitions(&raw.definitions);
         self.gravity(raw.gravity.as_ref());
-        let mut body_spans: HashMap<String, Range<usize>> = HashMap::new();
         for b in &raw.bodies {
-            self.body(b, &mut body_spans);
+            self.body(b);
         }
         // (not when a misspelt `[[bodie]]` is reported)
         if raw.bodies.is_empty() && !self.misspelt.iter().any(|(_, k)| k == "bodies") {
@@ -162,13 +171,13 @@ impl<'a> Loader<'a> {
             );
         }
         for (k, l) in raw.loads.iter().enumerate() {
-            self.load(l, k + 1, &body_spans);
+            self.load(l, k + 1);
         }
         for j in &raw.joints {
-            self.joint(j, &body_spans);
+            self.joint(j);
         }
         for c in &raw.contacts {
-            self.contact(c, &body_spans);
+            self.contact(c);
         }
         self.check_coordinates_move(raw);
         self.check_constraints();

@@ -3,9 +3,10 @@
 
 use std::ops::Range;
 
-use super::contacts::CONTACT_TYPES;
-use super::joints::JOINT_TYPES;
-use super::loads::LOAD_TYPES;
+use super::contacts::ContactType;
+use super::joints::JointType;
+use super::kinds::Kind;
+use super::loads::LoadType;
 use crate::diag::Diagnostic;
 use crate::names::nearest;
 use crate::raw::RawModel;
@@ -155,15 +156,17 @@ fn toml_diagnostic(source: &str, e: &toml::de::Error) -> Diagnostic {
                     .to_string()
             }
             "type" => {
-                let types: &[&str] = match written {
-                    "[[joints]]" => &JOINT_TYPES,
-                    "[[contacts]]" => &CONTACT_TYPES,
-                    _ => &LOAD_TYPES,
+                let types = match written {
+                    "[[joints]]" => JointType::names(),
+                    "[[contacts]]" => ContactType::names(),
+                    _ => LoadType::names(),
                 };
                 format!("add `type = \"...\"`: one of {}", types.join(", "))
             }
-            "value" => "add `value = ...`: a parameter's value is a finite number, a definition's an expression string".to_string(),
-            _ => format!("add `{key} = ...`; see models/README.md for the keys each table takes"),
+            "value" => "add `value = ...`: a parameter's value is a finite number, a \
+                        definition's an expression string"
+                .to_string(),
+            _ => add_key_help(key),
         };
         let what = if span.start == 0 { "the model has no" } else { "missing key" };
         return Diagnostic::new(format!("{what} `{key}`"), span).help(help);
@@ -187,7 +190,8 @@ fn toml_diagnostic(source: &str, e: &toml::de::Error) -> Diagnostic {
             "a string" if scalar => (
                 "an expression string",
                 Some(format!(
-                    "expressions are strings: write `\"{written}\"`, or better the name of a parameter that has this value and a unit"
+                    "expressions are strings: write `\"{written}\"`, or better the name of a \
+                     parameter that has this value and a unit"
                 )),
             ),
             "a string" => ("an expression string", None),
@@ -196,17 +200,25 @@ fn toml_diagnostic(source: &str, e: &toml::de::Error) -> Diagnostic {
                 let help = if unquoted.parse::<f64>().is_ok() {
                     format!("write the number without quotes: `{unquoted}`")
                 } else {
-                    "a parameter's value is a number in SI units; an expression of other names goes in a [[definitions]] table".to_string()
+                    "a parameter's value is a number in SI units; an expression of other names \
+                     goes in a [[definitions]] table"
+                        .to_string()
                 };
                 ("a number", Some(help))
             }
             "a sequence" if found == "a table" => (
                 "an array of tables",
-                Some(format!("write `[{written}]`, with double brackets: a model has a list of these")),
+                Some(format!(
+                    "write `[{written}]`, with double brackets: a model has a list of these"
+                )),
             ),
             "a sequence" => (
                 "an array",
-                Some("write the vector as an array of two expression strings, e.g. `[\"0\", \"-g\"]`".to_string()),
+                Some(
+                    "write the vector as an array of two expression strings, e.g. \
+                     `[\"0\", \"-g\"]`"
+                        .to_string(),
+                ),
             ),
             other => (other, None),
         };
@@ -217,4 +229,9 @@ fn toml_diagnostic(source: &str, e: &toml::de::Error) -> Diagnostic {
         };
     }
     Diagnostic::new(message.to_string(), span)
+}
+
+/// The hint for a table that lacks `key`, when there is nothing more to say of it.
+pub(super) fn add_key_help(key: &str) -> String {
+    format!("add `{key} = ...`; see models/README.md for the keys each table takes")
 }
