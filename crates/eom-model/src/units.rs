@@ -67,6 +67,33 @@ impl fmt::Display for Dim {
 /// Parses a unit string such as `kg m^2`, `m/s^2`, `N m`, `N*m/rad`, `1`, `rad`.
 /// Only coherent SI units are accepted, since values are in SI units.
 pub fn parse_unit(text: &str) -> Result<Dim, String> {
+    unit(text).map_err(|e| e.to_string())
+}
+
+/// Why a unit string is not a unit.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum UnitError {
+    /// A name that is not a unit; `hint` when it is a unit of another system.
+    Unknown { name: String, hint: Option<&'static str> },
+    /// An exponent that is not an integer, as written.
+    Exponent(String),
+    /// An exponent that overflows.
+    TooLarge,
+}
+
+impl fmt::Display for UnitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            UnitError::Unknown { name, hint: None } => write!(f, "unknown unit `{name}`"),
+            UnitError::Unknown { name, hint: Some(h) } => write!(f, "unknown unit `{name}`; {h}"),
+            UnitError::Exponent(e) => write!(f, "`{e}` is not an integer exponent"),
+            UnitError::TooLarge => write!(f, "exponent too large"),
+        }
+    }
+}
+
+/// [`parse_unit`], with the reason as a value.
+pub(crate) fn unit(text: &str) -> Result<Dim, UnitError> {
     let mut dim = Dim::ONE;
     for (k, part) in text.split('/').enumerate() {
         let mut part_dim = Dim::ONE;
@@ -80,7 +107,7 @@ pub fn parse_unit(text: &str) -> Result<Dim, String> {
                     e.trim_start_matches('(')
                         .trim_end_matches(')')
                         .parse::<i32>()
-                        .map_err(|_| format!("`{e}` is not an integer exponent"))?,
+                        .map_err(|_| UnitError::Exponent(e.to_string()))?,
                 ),
                 None => (token, 1),
             };
@@ -96,18 +123,18 @@ pub fn parse_unit(text: &str) -> Result<Dim, String> {
                 "rad" | "1" => Dim::ONE,
                 other => {
                     let hint = match other {
-                        "mm" | "cm" | "km" => "; values are in SI units: use m",
-                        "g" => "; values are in SI units: use kg",
-                        "deg" | "°" => "; angles are in rad",
-                        "ms" | "min" | "h" => "; use s",
-                        _ => "",
+                        "mm" | "cm" | "km" => Some("values are in SI units: use m"),
+                        "g" => Some("values are in SI units: use kg"),
+                        "deg" | "°" => Some("angles are in rad"),
+                        "ms" | "min" | "h" => Some("use s"),
+                        _ => None,
                     };
-                    return Err(format!("unknown unit `{other}`{hint}"));
+                    return Err(UnitError::Unknown { name: other.to_string(), hint });
                 }
             };
-            part_dim = base.pow(exp).and_then(|b| part_dim.mul(b)).ok_or("exponent too large")?;
+            part_dim = base.pow(exp).and_then(|b| part_dim.mul(b)).ok_or(UnitError::TooLarge)?;
         }
-        dim = if k == 0 { part_dim } else { dim.div(part_dim).ok_or("exponent too large")? };
+        dim = if k == 0 { part_dim } else { dim.div(part_dim).ok_or(UnitError::TooLarge)? };
     }
     Ok(dim)
 }
@@ -127,6 +154,40 @@ pub fn dimension(
     e: Id,
     of: &dyn Fn(Symbol) -> Option<Dim>,
 ) -> Result<Option<Dim>, Mismatch> {
+    dimension_of(ex, e, of).map_err(|m| Mismatch { message: m.to_string() })
+}
+
+/// Where dimensions do not add up, with the expressions as text.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum DimError {
+    /// Two terms of a sum.
+    Sum { first: String, first_dim: Dim, second: String, second_dim: Dim },
+    /// The argument of a function, which must be dimensionless.
+    Argument { function: &'static str, argument: String, dim: Dim },
+}
+
+impl fmt::Display for DimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DimError::Sum { first, first_dim, second, second_dim } => {
+                write!(
+                    f,
+                    "units do not add up: `{first}` is {first_dim} but `{second}` is {second_dim}"
+                )
+            }
+            DimError::Argument { function, argument, dim } => {
+                write!(f, "`{function}` takes a dimensionless argument, but `{argument}` is {dim}")
+            }
+        }
+    }
+}
+
+/// [`dimension`], with the mismatch as a value.
+pub(crate) fn dimension_of(
+    ex: &Exprs,
+    e: Id,
+    of: &dyn Fn(Symbol) -> Option<Dim>,
+) -> Result<Option<Dim>, DimError> {
     Ok(match ex.node(e) {
         Node::Num(_) => Some(Dim::ONE),
         Node::Sym(s) => match ex.symbol_kind(*s) {
@@ -138,16 +199,15 @@ pub fn dimension(
         Node::Add(ts) => {
             let mut known: Option<(Id, Dim)> = None;
             for &t in ts.iter() {
-                if let Some(d) = dimension(ex, t, of)? {
+                if let Some(d) = dimension_of(ex, t, of)? {
                     match known {
                         None => known = Some((t, d)),
                         Some((t0, d0)) if d0 != d => {
-                            return Err(Mismatch {
-                                message: format!(
-                                    "units do not add up: `{}` is {d0} but `{}` is {d}",
-                                    ex.to_text(t0),
-                                    ex.to_text(t)
-                                ),
+                            return Err(DimError::Sum {
+                                first: ex.to_text(t0),
+                                first_dim: d0,
+                                second: ex.to_text(t),
+                                second_dim: d,
                             });
                         }
                         _ => {}
@@ -160,7 +220,7 @@ pub fn dimension(
         Node::Mul(fs) => {
             let mut d = Dim::ONE;
             for &f in fs.iter() {
-                match dimension(ex, f, of)? {
+                match dimension_of(ex, f, of)? {
                     Some(x) => match d.mul(x) {
                         Some(p) => d = p,
                         None => return Ok(None),
@@ -171,7 +231,7 @@ pub fn dimension(
             Some(d)
         }
         Node::Pow(b, x) => {
-            let db = dimension(ex, *b, of)?;
+            let db = dimension_of(ex, *b, of)?;
             let n = ex.as_num(*x).and_then(|r| r.to_i64()).and_then(|n| i32::try_from(n).ok());
             match (db, n) {
                 (Some(d), _) if d == Dim::ONE => Some(Dim::ONE),
@@ -192,15 +252,13 @@ pub fn dimension(
             }
         }
         Node::Call(f, a) => {
-            if let Some(d) = dimension(ex, *a, of)?
+            if let Some(d) = dimension_of(ex, *a, of)?
                 && d != Dim::ONE
             {
-                return Err(Mismatch {
-                    message: format!(
-                        "`{}` takes a dimensionless argument, but `{}` is {d}",
-                        f.name(),
-                        ex.to_text(*a)
-                    ),
+                return Err(DimError::Argument {
+                    function: f.name(),
+                    argument: ex.to_text(*a),
+                    dim: d,
                 });
             }
             Some(Dim::ONE)

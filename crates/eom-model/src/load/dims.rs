@@ -6,11 +6,11 @@ use eom_sym::{Id, SymbolKind};
 use super::Loader;
 use crate::diag::Diagnostic;
 use crate::raw::Text;
-use crate::units::{Dim, dimension};
+use crate::units::{Dim, DimError, dimension_of};
 
 impl Loader<'_> {
-    fn dim_of(&self, e: Id) -> Result<Option<Dim>, crate::units::Mismatch> {
-        dimension(&self.sys.exprs, e, &|s| self.dims.get(&s).copied())
+    fn dim_of(&self, e: Id) -> Result<Option<Dim>, DimError> {
+        dimension_of(&self.sys.exprs, e, &|s| self.dims.get(&s).copied())
     }
 
     /// The dimension of `e` (`None`: not all units known), reporting terms of a sum or a
@@ -19,14 +19,16 @@ impl Loader<'_> {
         match self.dim_of(e) {
             Ok(d) => d,
             Err(m) => {
-                let help = if m.message.starts_with("units do not add up") {
-                    format!("in {what}: every term of a sum must have the same unit")
-                } else {
-                    format!(
-                        "in {what}: a function's argument must be dimensionless, e.g. an angle in rad"
-                    )
+                let help = match m {
+                    DimError::Sum { .. } => {
+                        format!("in {what}: every term of a sum must have the same unit")
+                    }
+                    DimError::Argument { .. } => format!(
+                        "in {what}: a function's argument must be dimensionless, e.g. an angle \
+                         in rad"
+                    ),
                 };
-                self.diags.push(Diagnostic::new(m.message, t.span()).help(help));
+                self.diags.push(Diagnostic::new(m.to_string(), t.span()).help(help));
                 None
             }
         }
@@ -68,11 +70,11 @@ impl Loader<'_> {
             _ => None,
         });
         let Some(found) = found else { return true };
-        self.diags.push(
-            Diagnostic::new(format!("{what} depends on {found}"), t.span()).help(
-                "masses, inertias, positions and angles are functions of the coordinates and parameters; velocities come in through the kinetic energy and inputs through [[loads]]",
-            ),
-        );
+        self.diags.push(Diagnostic::new(format!("{what} depends on {found}"), t.span()).help(
+            "masses, inertias, positions and angles are functions of the coordinates and \
+                 parameters; velocities come in through the kinetic energy and inputs through \
+                 [[loads]]",
+        ));
         false
     }
 }

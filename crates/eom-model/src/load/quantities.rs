@@ -1,74 +1,39 @@
-//! Parameters, coordinates, inputs and definitions: names, units and dimensions.
+//! Parameters, coordinates, inputs, definitions and gravity: names, units and dimensions.
 
+use eom_mech::{MechError, System};
 use eom_sym::Id;
 use toml::Spanned;
 
 use super::{Loader, text};
 use crate::diag::{Diagnostic, line_col};
 use crate::names::{RESERVED, is_identifier};
-use crate::raw::{RawDefinition, RawModel, RawParameter, Text};
-use crate::units::{Dim, parse_unit};
+use crate::raw::{RawDefinition, RawModel, RawParameter, RawQuantity, Text};
+use crate::units::{Dim, UnitError, unit};
+
+/// What a name of the expressions is declared as.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Declared {
+    Parameter,
+    Coordinate,
+    Input,
+    Definition,
+}
+
+impl Declared {
+    fn noun(self) -> &'static str {
+        match self {
+            Declared::Parameter => "parameter",
+            Declared::Coordinate => "coordinate",
+            Declared::Input => "input",
+            Declared::Definition => "definition",
+        }
+    }
+}
+
+/// [`System::add_coordinate`] or [`System::add_input`].
+type AddQuantity = fn(&mut System, &str, &str, &str) -> Result<Id, MechError>;
 
 impl Loader<'_> {
-    /// Validates and records a new name; `None` if it is unusable.
-    pub(super) fn declare_name(&mut self, t: &Text, what: &str) -> Option<String> {
-        let name = t.get_ref().clone();
-        if !is_identifier(&name) {
-            self.diags.push(
-                Diagnostic::new(format!("`{name}` is not a valid {what} name"), t.span())
-                    .help("names are letters, digits and underscores, starting with a letter"),
-            );
-            return None;
-        }
-        if RESERVED.contains(&name.as_str()) {
-            self.diags.push(
-                Diagnostic::new(format!("{what} `{name}` shadows the function `{name}`"), t.span())
-                    .help(format!("rename it; {} are reserved for functions", RESERVED.join(", "))),
-            );
-            return None;
-        }
-        if let Some(first) = self.declared.get(&name) {
-            let (line, col) = line_col(self.src, first.start);
-            self.diags.push(
-                Diagnostic::new(format!("duplicate name `{name}`"), t.span())
-                    .help(format!("`{name}` is first declared at line {line}, column {col}")),
-            );
-            return None;
-        }
-        self.declared.insert(name.clone(), t.span());
-        self.known.push(name.clone());
-        Some(name)
-    }
-
-    pub(super) fn unit(&mut self, t: Option<&Text>) -> Option<(String, Dim)> {
-        let t = t?;
-        match parse_unit(t.get_ref()) {
-            Ok(d) => Some((t.get_ref().clone(), d)),
-            Err(e) => {
-                let written = t.get_ref().trim();
-                let (what, hint) =
-                    e.split_once("; ").map_or((e.as_str(), None), |(w, h)| (w, Some(h)));
-                let message = if what == format!("unknown unit `{written}`") {
-                    what.to_string()
-                } else {
-                    format!("invalid unit `{written}`: {what}")
-                };
-                let help = hint.map_or_else(
-                    || "a unit multiplies kg, m, s, N, J, W, Hz, Pa, rad or 1, with integer powers, and divides with `/`: e.g. `kg m^2`, `m/s^2`, `N m`".to_string(),
-                    str::to_string,
-                );
-                self.diags.push(Diagnostic::new(message, t.span()).help(help));
-                None
-            }
-        }
-    }
-
-    pub(super) fn record_dim(&mut self, id: Id, unit: Option<(String, Dim)>) {
-        if let (Some(s), Some((_, d))) = (self.sys.exprs.as_sym(id), unit) {
-            self.dims.insert(s, d);
-        }
-    }
-
     /// The `[[parameters]]`: names, values and units.
     pub(super) fn parameters(&mut self, parameters: &[Spanned<RawParameter>]) {
         for p in parameters {
@@ -83,7 +48,7 @@ impl Loader<'_> {
                     .help("a parameter's value is a finite number in SI units"),
                 );
             }
-            if let Some(name) = self.declare_name(&p.name, "parameter") {
+            if let Some(name) = self.declare_name(&p.name, Declared::Parameter) {
                 let unit = self.unit(p.unit.as_ref());
                 let description = text(&p.description);
                 match self.sys.add_parameter(
@@ -101,24 +66,22 @@ impl Loader<'_> {
 
     /// The `[[coordinates]]` and `[[inputs]]`: names and units.
     pub(super) fn coordinates_and_inputs(&mut self, raw: &RawModel) {
-        for (list, what) in [(&raw.coordinates, "coordinate"), (&raw.inputs, "input")] {
-            for c in list {
-                let c = c.get_ref();
-                if let Some(name) = self.declare_name(&c.name, what) {
-                    let unit = self.unit(c.unit.as_ref());
-                    let u = unit.as_ref().map_or("", |u| u.0.as_str());
-                    let description = text(&c.description);
-                    let r = if what == "coordinate" {
-                        self.sys.add_coordinate(&name, u, &description)
-                    } else {
-                        self.sys.add_input(&name, u, &description)
-                    };
-                    match r {
-                        Ok(id) => self.record_dim(id, unit),
-                        Err(e) => self.error(e.to_string(), c.name.span()),
-                    }
-                }
-            }
+        for c in &raw.coordinates {
+            self.quantity(c.get_ref(), Declared::Coordinate, System::add_coordinate);
+        }
+        for i in &raw.inputs {
+            self.quantity(i.get_ref(), Declared::Input, System::add_input);
+        }
+    }
+
+    /// A coordinate or an input, declared as `declared` and added by `add`.
+    fn quantity(&mut self, q: &RawQuantity, declared: Declared, add: AddQuantity) {
+        let Some(name) = self.declare_name(&q.name, declared) else { return };
+        let unit = self.unit(q.unit.as_ref());
+        let u = unit.as_ref().map_or("", |u| u.0.as_str());
+        match add(&mut self.sys, &name, u, &text(&q.description)) {
+            Ok(id) => self.record_dim(id, unit),
+            Err(e) => self.error(e.to_string(), q.name.span()),
         }
     }
 
@@ -129,7 +92,7 @@ impl Loader<'_> {
             self.current = Some(d.name.get_ref().clone());
             let value = self.expr(&d.value);
             self.current = None;
-            let declared = self.declare_name(&d.name, "definition");
+            let declared = self.declare_name(&d.name, Declared::Definition);
             if let (Some(name), None) = (&declared, value) {
                 self.broken.insert(name.clone());
             }
@@ -165,6 +128,73 @@ impl Loader<'_> {
         };
         if let Some(g) = gravity {
             self.sys.set_gravity(g);
+        }
+    }
+
+    /// Validates and records a new name; `None` if it is unusable.
+    fn declare_name(&mut self, t: &Text, declared: Declared) -> Option<String> {
+        let what = declared.noun();
+        let name = t.get_ref().clone();
+        if !is_identifier(&name) {
+            self.diags.push(
+                Diagnostic::new(format!("`{name}` is not a valid {what} name"), t.span())
+                    .help("names are letters, digits and underscores, starting with a letter"),
+            );
+            return None;
+        }
+        if RESERVED.contains(&name.as_str()) {
+            self.diags.push(
+                Diagnostic::new(format!("{what} `{name}` shadows the function `{name}`"), t.span())
+                    .help(format!("rename it; {} are reserved for functions", RESERVED.join(", "))),
+            );
+            return None;
+        }
+        if let Some(first) = self.declared.get(&name) {
+            let (line, col) = line_col(self.src, first.start);
+            self.diags.push(
+                Diagnostic::new(format!("duplicate name `{name}`"), t.span())
+                    .help(format!("`{name}` is first declared at line {line}, column {col}")),
+            );
+            return None;
+        }
+        self.declared.insert(name.clone(), t.span());
+        self.known.push(name.clone());
+        Some(name)
+    }
+
+    /// A unit as written and its dimension; `None` if not given or not a unit (reported).
+    fn unit(&mut self, t: Option<&Text>) -> Option<(String, Dim)> {
+        let t = t?;
+        match unit(t.get_ref()) {
+            Ok(d) => Some((t.get_ref().clone(), d)),
+            Err(e) => {
+                let written = t.get_ref().trim();
+                let (message, hint) = match e {
+                    UnitError::Unknown { name, hint } if name == written => {
+                        (format!("unknown unit `{name}`"), hint)
+                    }
+                    UnitError::Unknown { name, hint } => {
+                        (format!("invalid unit `{written}`: unknown unit `{name}`"), hint)
+                    }
+                    other => (format!("invalid unit `{written}`: {other}"), None),
+                };
+                let help = hint.map_or_else(
+                    || {
+                        "a unit multiplies kg, m, s, N, J, W, Hz, Pa, rad or 1, with integer \
+                         powers, and divides with `/`: e.g. `kg m^2`, `m/s^2`, `N m`"
+                            .to_string()
+                    },
+                    str::to_string,
+                );
+                self.diags.push(Diagnostic::new(message, t.span()).help(help));
+                None
+            }
+        }
+    }
+
+    fn record_dim(&mut self, id: Id, unit: Option<(String, Dim)>) {
+        if let (Some(s), Some((_, d))) = (self.sys.exprs.as_sym(id), unit) {
+            self.dims.insert(s, d);
         }
     }
 }
