@@ -48,13 +48,15 @@ impl Loader<'_> {
                 } else if let Some((_, at)) = later.filter(|_| !self.declared.contains_key(&name)) {
                     let (line, _) = line_col(self.src, at.start);
                     format!(
-                        "`{name}` is defined below, at line {line}; a definition may only use names declared above it"
+                        "`{name}` is defined below, at line {line}; a definition may only use \
+                         names declared above it"
                     )
                 } else if let Some(n) = nearest(&name, self.known.iter().map(String::as_str)) {
                     format!("did you mean `{n}`?")
                 } else if self.body_names.contains(&name) {
                     format!(
-                        "`{name}` is a body; expressions use parameters, coordinates, inputs and definitions"
+                        "`{name}` is a body; expressions use parameters, coordinates, inputs and \
+                         definitions"
                     )
                 } else {
                     "declare it as a parameter, coordinate, input or definition".to_string()
@@ -70,7 +72,9 @@ impl Loader<'_> {
                     .map(|n| format!("did you mean `{n}`?"))
                     .or_else(|| {
                         t.get_ref().trim().is_empty().then(|| {
-                            "the string is empty: write an expression of the parameters, coordinates, inputs and definitions".to_string()
+                            "the string is empty: write an expression of the parameters, \
+                             coordinates, inputs and definitions"
+                                .to_string()
                         })
                     });
                 (self.locate_bytes(t, &message), span, help)
@@ -194,7 +198,8 @@ mod tests {
     /// A model whose first position is `x`, with line breaks `eol`.
     fn model(x: &str, eol: &str) -> String {
         let text = format!(
-            "name = \"p\"\n[[parameters]]\nname = \"l\"\nvalue = 1\n[[coordinates]]\nname = \"phi\"\n\
+            "name = \"p\"\n[[parameters]]\nname = \"l\"\nvalue = 1\n\
+             [[coordinates]]\nname = \"phi\"\n\
              [[bodies]]\nname = \"bob\"\nmass = \"l\"\nposition = [{x}, \"l\"]\n"
         );
         text.replace('\n', eol)
