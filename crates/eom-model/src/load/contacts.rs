@@ -87,9 +87,10 @@ impl Loader<'_> {
         let point = c.point.as_ref().and_then(|p| self.constraint_point(p, &what));
         let reactions = ContactType::agreed(kind, |k| k.entry().reactions)
             .and_then(|r| self.reaction_list(c.reactions.as_ref(), &c.name, &what, r));
-        let kind = kind.and_then(|k| (k.entry().build)(self, table));
-        let (true, Some(kind), Some(name), Some(body), Some(point), Some(reactions)) =
-            (keys, kind, name, body, point, reactions)
+        // Built only from keys that are checked.
+        let kind = kind.filter(|_| keys).and_then(|k| (k.entry().build)(self, table));
+        let (Some(kind), Some(name), Some(body), Some(point), Some(reactions)) =
+            (kind, name, body, point, reactions)
         else {
             return;
         };

@@ -75,9 +75,10 @@ impl Loader<'_> {
         let point = j.point.as_ref().and_then(|p| self.constraint_point(p, &what));
         let reactions = JointType::agreed(kind, |k| k.entry().reactions)
             .and_then(|r| self.reaction_list(j.reactions.as_ref(), &j.name, &what, r));
-        let kind = kind.and_then(|k| (k.entry().build)(self, table));
-        let (true, Some(kind), Some(name), Some(pair), Some(point), Some(reactions)) =
-            (keys, kind, name, pair, point, reactions)
+        // Built only from keys that are checked.
+        let kind = kind.filter(|_| keys).and_then(|k| (k.entry().build)(self, table));
+        let (Some(kind), Some(name), Some(pair), Some(point), Some(reactions)) =
+            (kind, name, pair, point, reactions)
         else {
             return;
         };

@@ -57,6 +57,7 @@ pub fn load_file(path: &std::path::Path) -> Result<System, ModelError> {
     }
 }
 
+/// The validation of one file: the system built so far, and every problem found.
 struct Loader<'a> {
     src: &'a str,
     diags: Vec<Diagnostic>,
