@@ -1,0 +1,283 @@
+//! Loads: forces, torques, couples, springs, dampers and generalized forces. A kind of load
+//! is one entry of [`LoadType`] and the function that builds it.
+
+use eom_mech::{Load, LoadKind};
+use eom_sym::Id;
+use toml::Spanned;
+
+use super::kinds::{Kind, keys, kinds};
+use super::{Loader, text};
+use crate::diag::Diagnostic;
+use crate::names::nearest;
+use crate::raw::{RawLoad, Text};
+use crate::units::Dim;
+
+keys![
+    LoadKey,
+    RawLoad,
+    On(on),
+    Reaction(reaction),
+    Torque(torque),
+    Radius(radius),
+    Force(force),
+    Point(point),
+    Stiffness(stiffness),
+    Extension(extension),
+    Coefficient(coefficient),
+    Rate(rate),
+    Coordinate(coordinate),
+    Value(value),
+];
+
+/// One kind of load: its `type`, its keys and what builds it.
+struct LoadEntry {
+    kind: LoadType,
+    name: &'static str,
+    required: &'static [LoadKey],
+    optional: &'static [LoadKey],
+    /// Builds the load of a table whose keys are checked: every key its kind requires is
+    /// given, and no other but the optional ones. `None` when there are errors (reported).
+    build: fn(&mut Loader<'_>, &Spanned<RawLoad>) -> Option<LoadKind>,
+}
+
+kinds![
+    LoadType,
+    LoadKey,
+    "load",
+    LoadEntry,
+    LoadEntry {
+        kind: LoadType::Force,
+        name: "force",
+        required: &[LoadKey::Force, LoadKey::Point],
+        optional: &[LoadKey::On],
+        build: force
+    },
+    LoadEntry {
+        kind: LoadType::Torque,
+        name: "torque",
+        required: &[LoadKey::On, LoadKey::Torque],
+        optional: &[LoadKey::Reaction],
+        build: torque
+    },
+    LoadEntry {
+        kind: LoadType::Couple,
+        name: "couple",
+        required: &[LoadKey::On, LoadKey::Torque, LoadKey::Radius],
+        optional: &[],
+        build: couple
+    },
+    LoadEntry {
+        kind: LoadType::Spring,
+        name: "spring",
+        required: &[LoadKey::Stiffness, LoadKey::Extension],
+        optional: &[],
+        build: spring
+    },
+    LoadEntry {
+        kind: LoadType::Damper,
+        name: "damper",
+        required: &[LoadKey::Coefficient, LoadKey::Rate],
+        optional: &[],
+        build: damper
+    },
+    LoadEntry {
+        kind: LoadType::Generalized,
+        name: "generalized",
+        required: &[LoadKey::Coordinate, LoadKey::Value],
+        optional: &[],
+        build: generalized
+    },
+];
+
+impl Loader<'_> {
+    /// The `index`-th load of the file (from 1).
+    pub(super) fn load(&mut self, l: &Spanned<RawLoad>, index: usize) {
+        let Some(kind) = self.kind::<LoadType>(&l.get_ref().kind) else { return };
+        if !self.check_keys(Some(kind), l, &format!("the `{}` load", kind.name())) {
+            return;
+        }
+        let Some(load_kind) = (kind.entry().build)(self, l) else { return };
+        let l = l.get_ref();
+        let on = match &load_kind {
+            LoadKind::Torque { on, .. } | LoadKind::Couple { on, .. } => format!(" on {on}"),
+            LoadKind::Generalized { coordinate, .. } => format!(" on {coordinate}"),
+            _ => String::new(),
+        };
+        let name =
+            l.name.as_ref().map_or_else(|| format!("{}{on}", kind.name()), |n| n.get_ref().clone());
+        let name = if self.sys.loads.iter().any(|x| x.name == name) {
+            format!("{name} ({index})")
+        } else {
+            name
+        };
+        self.sys.add_load(Load { name, description: text(&l.description), kind: load_kind });
+    }
+
+    /// The body a load acts on; one that a load of kind `turning` turns must have an angle.
+    /// `None` also for a body whose own table has errors (reported).
+    fn load_body(&mut self, t: &Text, turning: Option<LoadType>) -> Option<String> {
+        let name = self.body_named(t)?;
+        let body = self.sys.bodies.iter().find(|b| b.name == name)?;
+        if let Some(kind) = turning
+            && body.angle.is_none()
+        {
+            self.diags.push(
+                Diagnostic::new(
+                    format!("body `{name}` has no angle, so a `{}` cannot turn it", kind.name()),
+                    t.span(),
+                )
+                .help(
+                    "give the body an `angle` (and an `inertia`), or push it with a `force` load",
+                ),
+            );
+            return None;
+        }
+        Some(name)
+    }
+
+    /// The two expressions `a`, `b` of a spring or a damper, whose `½ a b²` must have the
+    /// dimension `want` (`not`: what the diagnostic says when it does not).
+    fn quadratic(
+        &mut self,
+        l: &Spanned<RawLoad>,
+        kind: LoadType,
+        [a, b]: [&Text; 2],
+        want: Dim,
+        not: &str,
+    ) -> Option<(Id, Id)> {
+        let (Some(c), Some(e)) = (self.expr(a), self.expr(b)) else { return None };
+        let what = format!("the `{}` load", kind.name());
+        let (dc, de) = (self.check_consistent(c, a, &what), self.check_consistent(e, b, &what));
+        if let (Some(dc), Some(de)) = (dc, de)
+            && let Some(total) = de.pow(2).and_then(|e2| dc.mul(e2))
+            && total != want
+        {
+            self.diags.push(
+                Diagnostic::new(
+                    format!("units do not add up: {not} (it is {total}, expected {want})"),
+                    l.span(),
+                )
+                .help(format!(
+                    "`{}` is {dc} and `{}` is {de}",
+                    a.get_ref(),
+                    b.get_ref()
+                )),
+            );
+        }
+        Some((c, e))
+    }
+}
+
+/// A required key's value: the keys are checked before a load is built.
+fn given<T>(value: &Option<T>) -> &T {
+    value.as_ref().expect("a required key, checked before the load is built")
+}
+
+/// A force at a point; `on` names the body it acts on, which Newton–Euler needs.
+fn force(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
+    let l = table.get_ref();
+    let (f, p) = (given(&l.force), given(&l.point));
+    let on = l.on.as_ref().map(|t| me.load_body(t, None));
+    let (Some(force), Some(point)) = (me.vector(f, "a force"), me.vector(p, "a point")) else {
+        return None;
+    };
+    let on = match on {
+        Some(Some(b)) => Some(b),
+        Some(None) => return None,
+        None => None,
+    };
+    for (e, t) in force.iter().zip(f.get_ref()) {
+        me.expect_dim(*e, Dim::FORCE, t, "the force");
+    }
+    for (e, t) in point.iter().zip(p.get_ref()) {
+        me.expect_dim(*e, Dim::LENGTH, t, "the point of application");
+    }
+    me.load_points.push((me.sys.loads.len(), p.span()));
+    Some(LoadKind::Force { force, point, on })
+}
+
+/// A torque on a body; with `reaction`, the opposite torque on that body (a motor's stator).
+fn torque(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
+    let l = table.get_ref();
+    let on = me.load_body(given(&l.on), Some(LoadType::Torque));
+    let reaction = l.reaction.as_ref().map(|t| (me.load_body(t, Some(LoadType::Torque)), t));
+    let torque_t = given(&l.torque);
+    let torque = me.expr(torque_t);
+    let (Some(on), Some(torque)) = (on, torque) else { return None };
+    me.expect_dim(torque, Dim::ENERGY, torque_t, "the torque");
+    let reaction = match reaction {
+        Some((Some(r), t)) if r == on => {
+            me.diags.push(
+                Diagnostic::new(
+                    format!("the reaction of this torque acts on `{on}` itself"),
+                    t.span(),
+                )
+                .help(
+                    "a motor acts between two bodies: `on` is the rotor's body, `reaction` the \
+                         stator's",
+                ),
+            );
+            return None;
+        }
+        Some((Some(r), _)) => Some(r),
+        Some((None, _)) => return None,
+        None => None,
+    };
+    Some(LoadKind::Torque { on, torque, reaction })
+}
+
+/// A torque on a body as the force couple of eq. (13), at the radius `radius`.
+fn couple(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
+    let l = table.get_ref();
+    let on = me.load_body(given(&l.on), Some(LoadType::Couple));
+    let (torque_t, radius_t) = (given(&l.torque), given(&l.radius));
+    let torque = me.expr(torque_t);
+    let radius = me.expr(radius_t);
+    let (Some(on), Some(torque)) = (on, torque) else { return None };
+    me.expect_dim(torque, Dim::ENERGY, torque_t, "the torque");
+    let radius = radius?;
+    me.expect_dim(radius, Dim::LENGTH, radius_t, "the radius");
+    Some(LoadKind::Couple { on, torque, radius })
+}
+
+/// A spring: potential energy `½ k e²` of the stiffness `k` and the extension `e`.
+fn spring(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
+    let l = table.get_ref();
+    let keys = [given(&l.stiffness), given(&l.extension)];
+    let not = "½ k e² is not an energy";
+    let (stiffness, extension) = me.quadratic(table, LoadType::Spring, keys, Dim::ENERGY, not)?;
+    Some(LoadKind::Spring { stiffness, extension })
+}
+
+/// A viscous damper: dissipation `½ c v²` of the coefficient `c` and the rate `v`.
+fn damper(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
+    let l = table.get_ref();
+    let keys = [given(&l.coefficient), given(&l.rate)];
+    let not = "½ c v² is not a power";
+    let (coefficient, rate) = me.quadratic(table, LoadType::Damper, keys, Dim::POWER, not)?;
+    Some(LoadKind::Damper { coefficient, rate })
+}
+
+/// A generalized force on one coordinate, given directly.
+fn generalized(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
+    let l = table.get_ref();
+    let (ct, vt) = (given(&l.coordinate), given(&l.value));
+    let coordinate = ct.get_ref().clone();
+    let Some(q) = me.sys.coordinates.iter().find(|c| c.name == coordinate).map(|c| c.symbol) else {
+        let names = me.sys.coordinates.iter().map(|c| c.name.as_str());
+        let list = names.clone().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+        let hint = match nearest(&coordinate, names) {
+            Some(n) => format!("did you mean `{n}`? the coordinates are {list}"),
+            None => format!("the coordinates are {list}"),
+        };
+        me.diags.push(
+            Diagnostic::new(format!("no coordinate named `{coordinate}`"), ct.span()).help(hint),
+        );
+        return None;
+    };
+    let value = me.expr(vt)?;
+    if let Some(want) = me.dims.get(&q).and_then(|&dq| Dim::ENERGY.div(dq)) {
+        me.expect_dim(value, want, vt, &format!("the generalized force on `{coordinate}`"));
+    }
+    Some(LoadKind::Generalized { coordinate, value })
+}
