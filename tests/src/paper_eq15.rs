@@ -15,19 +15,19 @@
 /// The model's parameters, named as in Table I (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
-    /// Mass of the rod [kg].
+    /// Mass of the rod (kg).
     pub m_r: f64,
-    /// Mass moment of inertia of the rod [kg m²].
+    /// Mass moment of inertia of the rod (kg m²).
     pub theta_r: f64,
-    /// Mass of the wheel [kg].
+    /// Mass of the wheel (kg).
     pub m_w: f64,
-    /// Mass moment of inertia of the wheel [kg m²].
+    /// Mass moment of inertia of the wheel (kg m²).
     pub theta_w: f64,
-    /// Distance between the rod's centre of mass and its pivoted end [m].
+    /// Distance between the rod's centre of mass and its pivoted end (m).
     pub l: f64,
-    /// Radius of the wheel [m].
+    /// Radius of the wheel (m).
     pub r: f64,
-    /// Gravitational acceleration [m/s²].
+    /// Gravitational acceleration (m/s²).
     pub g: f64,
 }
 

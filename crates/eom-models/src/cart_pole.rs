@@ -28,15 +28,15 @@ pub mod cart_pole {
     /// The model's parameters (SI units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params<F> {
-        /// Mass of the cart [kg]
+        /// Mass of the cart (kg)
         pub m_c: F,
-        /// Mass of the pole [kg]
+        /// Mass of the pole (kg)
         pub m_p: F,
-        /// Distance from the pivot to the pole's centre of mass [m]
+        /// Distance from the pivot to the pole's centre of mass (m)
         pub l: F,
-        /// Moment of inertia of the pole about its centre of mass [kg m^2]
+        /// Moment of inertia of the pole about its centre of mass (kg m^2)
         pub Theta_p: F,
-        /// Gravitational acceleration [m/s^2]
+        /// Gravitational acceleration (m/s^2)
         pub g: F,
     }
     /// The values given in the model file.

@@ -28,15 +28,15 @@ pub mod double_pendulum {
     /// The model's parameters (SI units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params<F> {
-        /// Mass of the upper rod [kg]
+        /// Mass of the upper rod (kg)
         pub m_1: F,
-        /// Mass of the lower rod [kg]
+        /// Mass of the lower rod (kg)
         pub m_2: F,
-        /// Length of the upper rod [m]
+        /// Length of the upper rod (m)
         pub l_1: F,
-        /// Length of the lower rod [m]
+        /// Length of the lower rod (m)
         pub l_2: F,
-        /// Gravitational acceleration [m/s^2]
+        /// Gravitational acceleration (m/s^2)
         pub g: F,
     }
     /// The values given in the model file.

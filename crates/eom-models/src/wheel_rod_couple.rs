@@ -36,19 +36,19 @@ pub mod wheel_rod_couple {
     /// The model's parameters (SI units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params<F> {
-        /// Mass of the rod [kg]
+        /// Mass of the rod (kg)
         pub m_r: F,
-        /// Mass moment of inertia of the rod [kg m^2]
+        /// Mass moment of inertia of the rod (kg m^2)
         pub Theta_r: F,
-        /// Mass of the wheel [kg]
+        /// Mass of the wheel (kg)
         pub m_w: F,
-        /// Mass moment of inertia of the wheel [kg m^2]
+        /// Mass moment of inertia of the wheel (kg m^2)
         pub Theta_w: F,
-        /// Distance between the centre of mass of the rod and its pivoted end [m]
+        /// Distance between the centre of mass of the rod and its pivoted end (m)
         pub l: F,
-        /// Radius of the wheel [m]
+        /// Radius of the wheel (m)
         pub r: F,
-        /// Gravitational acceleration [m/s^2]
+        /// Gravitational acceleration (m/s^2)
         pub g: F,
     }
     /// The values given in the model file.
