@@ -30,5 +30,5 @@ pub fn run(args: CodegenArgs) -> Result<(), Failure> {
         eom_codegen::CodegenError::Model(text) => Failure::Model(text),
         other => Failure::Other(other.into()),
     })?;
-    crate::write_output(args.output.as_deref(), &source)
+    crate::output::write_output(args.output.as_deref(), &source)
 }

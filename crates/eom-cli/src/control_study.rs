@@ -203,7 +203,7 @@ pub fn study(cfg: &Config) -> Result<String, Failure> {
                 designs[o.design].name,
                 designs[o.plant].name
             );
-            crate::write_output(Some(&cfg.out_dir.join(name)), &sol.to_csv())?;
+            crate::output::write_output(Some(&cfg.out_dir.join(name)), &sol.to_csv())?;
         }
     }
     for scenario in [Scenario::Tilt, Scenario::Step] {
@@ -234,11 +234,11 @@ pub fn study(cfg: &Config) -> Result<String, Failure> {
 
     let rows = sweep(&designs);
     let report = report(cfg, &designs, &outcomes, &rows);
-    crate::write_output(Some(&cfg.out_dir.join("control_study.md")), &report)?;
+    crate::output::write_output(Some(&cfg.out_dir.join("control_study.md")), &report)?;
     let mut data = serde_json::to_string_pretty(&to_json(cfg, &designs, &outcomes, &rows))
         .map_err(anyhow::Error::from)?;
     data.push('\n');
-    crate::write_output(Some(&cfg.out_dir.join("control_study.json")), &data)?;
+    crate::output::write_output(Some(&cfg.out_dir.join("control_study.json")), &data)?;
     Ok(report)
 }
 
@@ -749,22 +749,11 @@ struct Curve<'a> {
     stays_up: bool,
 }
 
-/// Panels x, phi and T over time, the runs overlaid; written atomically.
+/// Panels x, phi and T over time, the runs overlaid.
 fn plot(path: &Path, title: &str, runs: &[Curve], scenario: Scenario) -> Result<(), Failure> {
-    crate::plot::check_extension(path)?;
-    crate::plot::register_font();
     let size = (900, 3 * 280 + 60);
-    let svg = path.extension().is_some_and(|e| e == "svg");
-    crate::write_atomically(path, "the plot ", |tmp| {
-        if svg {
-            let root = SVGBackend::new(tmp, size).into_drawing_area();
-            draw(&root, title, runs, scenario)
-                .and_then(|()| root.present().map_err(|e| e.to_string()))
-        } else {
-            let root = BitMapBackend::new(tmp, size).into_drawing_area();
-            draw(&root, title, runs, scenario)
-                .and_then(|()| root.present().map_err(|e| e.to_string()))
-        }
+    crate::plot::write(path, size, &|root| draw(root, title, runs, scenario), &|root| {
+        draw(root, title, runs, scenario)
     })
 }
 

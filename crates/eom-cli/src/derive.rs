@@ -76,5 +76,5 @@ pub fn run(args: DeriveArgs) -> Result<(), Failure> {
             Format::Json => json(eom_report::json(&eq))?,
         }
     };
-    crate::write_output(args.output.as_deref(), &out)
+    crate::output::write_output(args.output.as_deref(), &out)
 }

@@ -320,7 +320,7 @@ pub fn run(args: LinearizeArgs) -> Result<(), Failure> {
     } else {
         numeric_output(&p, args.format)?
     };
-    crate::write_output(args.output.as_deref(), &text)
+    crate::output::write_output(args.output.as_deref(), &text)
 }
 
 fn numeric_output(p: &Prepared, format: Format) -> Result<String, Failure> {

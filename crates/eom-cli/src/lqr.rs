@@ -169,5 +169,5 @@ pub fn run(args: LqrArgs) -> Result<(), Failure> {
             s
         }
     };
-    crate::write_output(args.output.as_deref(), &text)
+    crate::output::write_output(args.output.as_deref(), &text)
 }

@@ -1,6 +1,5 @@
 //! `eom`: derive equations of motion from a model file, and the symbolic calculator.
 
-use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -12,6 +11,7 @@ mod derive;
 mod linearize;
 mod lqr;
 mod model_cmd;
+mod output;
 mod paper;
 mod plot;
 mod reactions;
@@ -95,41 +95,6 @@ impl From<anyhow::Error> for Failure {
 /// Loads a model file, turning its diagnostics into a failure.
 pub fn load_model(path: &Path) -> Result<eom_mech::System, Failure> {
     eom_model::load_file(path).map_err(|e| Failure::Model(e.to_string()))
-}
-
-/// Writes `text` to `path` (atomically, see [`write_atomically`]) or to stdout.
-pub fn write_output(path: Option<&Path>, text: &str) -> Result<(), Failure> {
-    match path {
-        None => {
-            let mut out = std::io::stdout().lock();
-            // A closed pipe (eom … | head) is not an error worth reporting.
-            let _ = out.write_all(text.as_bytes());
-            Ok(())
-        }
-        Some(path) => {
-            write_atomically(path, "", |tmp| std::fs::write(tmp, text).map_err(|e| e.to_string()))
-        }
-    }
-}
-
-/// Writes `path` atomically: `write` fills a temporary file beside it (with the same
-/// extension, which image backends go by), which is then renamed over `path`. On an error
-/// the temporary file is removed and the error names `path` (`what` says what it is, e.g.
-/// `"the plot "`), so no truncated file is ever left.
-pub fn write_atomically(
-    path: &Path,
-    what: &str,
-    write: impl FnOnce(&Path) -> Result<(), String>,
-) -> Result<(), Failure> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = dir.join(format!(".tmp{}.{name}", std::process::id()));
-    let result = write(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(Failure::Other(anyhow::anyhow!("cannot write {what}{}: {e}", path.display())));
-    }
-    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -46,7 +46,7 @@ pub fn run(cmd: ModelCommand) -> Result<(), Failure> {
             };
             let text = eom_model::chain_file(usize::from(args.links), base)
                 .map_err(|e| Failure::Other(e.into()))?;
-            crate::write_output(args.output.as_deref(), &text)
+            crate::output::write_output(args.output.as_deref(), &text)
         }
     }
 }

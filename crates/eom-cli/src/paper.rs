@@ -42,11 +42,11 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
         let eq = eom_mech::lagrange(&system)
             .map_err(|e| Failure::Model(format!("{}: {e}", path.display())))?;
         let name = &eq.system.name;
-        crate::write_output(
+        crate::output::write_output(
             Some(&args.out_dir.join(format!("{name}.md"))),
             &eom_report::markdown(&eq),
         )?;
-        crate::write_output(
+        crate::output::write_output(
             Some(&args.out_dir.join(format!("{name}.tex"))),
             &eom_report::latex(&eq),
         )?;
@@ -92,8 +92,14 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
             &format!("Step response, T = {torque} N m, from rest"),
             &[&a, &b],
         )?;
-        crate::write_output(Some(&args.out_dir.join(format!("{fig}_{}.csv", a.name))), &csv(&a))?;
-        crate::write_output(Some(&args.out_dir.join(format!("{fig}_{}.csv", b.name))), &csv(&b))?;
+        crate::output::write_output(
+            Some(&args.out_dir.join(format!("{fig}_{}.csv", a.name))),
+            &csv(&a),
+        )?;
+        crate::output::write_output(
+            Some(&args.out_dir.join(format!("{fig}_{}.csv", b.name))),
+            &csv(&b),
+        )?;
         let _ = writeln!(report, "{}", compare(fig, torque, &a, &b));
     }
     bar.finish_and_clear();
@@ -112,7 +118,7 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
         crate::control_study::Config::new(&args.models_dir, &args.out_dir.join("control"));
     let _ = writeln!(report, "\n{}", crate::control_study::study(&control)?);
     print!("{report}");
-    crate::write_output(Some(&args.out_dir.join("summary.txt")), &report)
+    crate::output::write_output(Some(&args.out_dir.join("summary.txt")), &report)
 }
 
 /// First time |φ| reaches `TILT`, by linear interpolation between samples.

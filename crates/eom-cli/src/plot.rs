@@ -3,6 +3,8 @@
 use std::path::Path;
 use std::sync::Once;
 
+use image::codecs::png::PngEncoder;
+use image::{ColorType, ImageEncoder};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -21,8 +23,16 @@ pub(crate) fn register_font() {
     });
 }
 
-/// Plots must be .svg or .png; anything else is a usage error, found before simulating.
+/// Plots must be .svg or .png (the format goes by the extension); anything else, and `-`
+/// (standard output has no extension), is a usage error, found before simulating.
 pub fn check_extension(path: &Path) -> Result<(), Failure> {
+    if crate::output::is_stdout(path) {
+        return Err(Failure::Usage(
+            "--plot -: a plot is written to a file, whose extension (.svg or .png) gives its \
+             format, not to standard output"
+                .into(),
+        ));
+    }
     match path.extension().and_then(|e| e.to_str()) {
         Some("svg" | "png") => Ok(()),
         _ => Err(Failure::Usage(format!(
@@ -36,21 +46,52 @@ pub fn check_extension(path: &Path) -> Result<(), Failure> {
 pub(crate) const COLORS: [RGBColor; 4] =
     [RGBColor(0, 90, 181), RGBColor(220, 50, 32), RGBColor(0, 140, 70), RGBColor(140, 80, 160)];
 
-/// One panel per coordinate, the runs overlaid with a legend; written atomically.
-pub fn time_histories(path: &Path, title: &str, runs: &[&Run]) -> Result<(), Failure> {
+/// The drawing areas of the two formats.
+type SvgArea<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+type PngArea<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+/// Renders a plot of `size` pixels in memory, as SVG or PNG by the extension of `path`,
+/// and writes it there (through `crate::output`: atomically for a file, in place for a
+/// device or FIFO). `svg` and `png` draw the same figure on each backend.
+pub(crate) fn write(
+    path: &Path,
+    size: (u32, u32),
+    svg: &dyn Fn(&SvgArea<'_>) -> Result<(), String>,
+    png: &dyn Fn(&PngArea<'_>) -> Result<(), String>,
+) -> Result<(), Failure> {
     check_extension(path)?;
     register_font();
-    let size = (900, 300 * runs[0].coordinates.len().max(1) as u32 + 60);
-    let svg = path.extension().is_some_and(|e| e == "svg");
-    crate::write_atomically(path, "the plot ", |tmp| {
-        if svg {
-            let root = SVGBackend::new(tmp, size).into_drawing_area();
-            draw(&root, title, runs).and_then(|()| root.present().map_err(|e| e.to_string()))
-        } else {
-            let root = BitMapBackend::new(tmp, size).into_drawing_area();
-            draw(&root, title, runs).and_then(|()| root.present().map_err(|e| e.to_string()))
+    let failed = |e: String| {
+        Failure::Other(anyhow::anyhow!("cannot write the plot {}: {e}", path.display()))
+    };
+    let bytes = if path.extension().is_some_and(|e| e == "svg") {
+        let mut text = String::new();
+        {
+            let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+            svg(&root).and_then(|()| root.present().map_err(|e| e.to_string())).map_err(failed)?;
         }
-    })
+        text.into_bytes()
+    } else {
+        let (w, h) = size;
+        let mut pixels = vec![0u8; 3 * w as usize * h as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+            png(&root).and_then(|()| root.present().map_err(|e| e.to_string())).map_err(failed)?;
+        }
+        // What plotters' own file output does: image's PNG encoder with its defaults.
+        let mut encoded = Vec::new();
+        PngEncoder::new(&mut encoded)
+            .write_image(&pixels, w, h, ColorType::Rgb8)
+            .map_err(|e| failed(e.to_string()))?;
+        encoded
+    };
+    crate::output::write_file(path, "the plot ", &bytes)
+}
+
+/// One panel per coordinate, the runs overlaid with a legend.
+pub fn time_histories(path: &Path, title: &str, runs: &[&Run]) -> Result<(), Failure> {
+    let size = (900, 300 * runs[0].coordinates.len().max(1) as u32 + 60);
+    write(path, size, &|root| draw(root, title, runs), &|root| draw(root, title, runs))
 }
 
 fn draw<DB: DrawingBackend>(

@@ -304,7 +304,7 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
         let title = format!("{} ({})", main.name, describe_inputs(&main));
         crate::plot::time_histories(plot, &title, &runs)?;
     }
-    crate::write_output(args.output.as_deref(), &text)
+    crate::output::write_output(args.output.as_deref(), &text)
 }
 
 /// `T = 1 N m`-style text of a run's inputs.
