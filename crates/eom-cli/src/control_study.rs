@@ -153,8 +153,7 @@ pub fn run(args: ControlStudyArgs) -> Result<(), Failure> {
         r: args.r,
     };
     let report = study(&cfg)?;
-    print!("{report}");
-    Ok(())
+    crate::output::print(report.as_bytes())
 }
 
 /// Runs the study, writes its report, data and plots to `cfg.out_dir`, and returns the

@@ -92,7 +92,10 @@ pub fn design(p: &Prepared, q: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<Lqr, F
     match sys.lqr(q, r) {
         Ok(d) => {
             if !ctrb.is_controllable() {
-                eprintln!("warning: {}: {ctrb}; the design stabilizes it anyway", p.path.display());
+                crate::output::eprint(&format!(
+                    "warning: {}: {ctrb}; the design stabilizes it anyway\n",
+                    p.path.display()
+                ));
             }
             Ok(d)
         }

@@ -108,25 +108,29 @@ fn main() -> ExitCode {
         Command::Linearize(args) => linearize::run(args),
         Command::Lqr(args) => lqr::run(args),
         Command::ControlStudy(args) => control_study::run(args),
-        Command::Sym(cmd) => sym::run(cmd).map_err(Failure::Other),
+        Command::Sym(cmd) => {
+            sym::run(cmd).map_err(Failure::Other).and_then(|text| output::write_output(None, &text))
+        }
         Command::Model(cmd) => model_cmd::run(cmd),
     };
+    // Messages go to stderr without panicking if it is closed (`eprintln!` would, and
+    // exit 101).
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Usage(text)) => {
-            eprintln!("error: {text}");
+            output::eprint(&format!("error: {text}\n"));
             ExitCode::from(2)
         }
         Err(Failure::Run(text)) => {
-            eprintln!("error: {text}");
+            output::eprint(&format!("error: {text}\n"));
             ExitCode::from(1)
         }
         Err(Failure::Model(text)) => {
-            eprintln!("{text}");
+            output::eprint(&format!("{text}\n"));
             ExitCode::from(1)
         }
         Err(Failure::Other(e)) => {
-            eprintln!("error: {e:#}");
+            output::eprint(&format!("error: {e:#}\n"));
             ExitCode::from(1)
         }
     }

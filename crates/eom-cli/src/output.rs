@@ -13,7 +13,8 @@
 //!   directly, as a shell's `>` would, and is never replaced; so is what a link of /proc
 //!   names (`/dev/stdout`, `/dev/fd/3`): an open file, appended to if it is a regular one.
 //!
-//! Writing to a closed standard output (`eom … | head`) is not an error.
+//! Writing to a closed standard output (`eom … | head`) is not an error; writing to a
+//! closed standard error is ignored, so neither makes eom panic or change its exit status.
 
 use std::fs::{self, File, Metadata, OpenOptions};
 use std::io::{self, ErrorKind, Write};
@@ -65,6 +66,13 @@ pub fn print(bytes: &[u8]) -> Result<(), Failure> {
         }
         _ => Ok(()),
     }
+}
+
+/// Writes `text` to standard error, ignoring failures: a closed standard error leaves no
+/// way to report anything, and must not change the exit status.
+pub fn eprint(text: &str) {
+    let mut err = io::stderr().lock();
+    let _ = err.write_all(text.as_bytes()).and_then(|()| err.flush());
 }
 
 /// Why writing a path failed, and the file that was finally named (when known).

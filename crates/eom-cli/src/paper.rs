@@ -117,7 +117,7 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
     let control =
         crate::control_study::Config::new(&args.models_dir, &args.out_dir.join("control"));
     let _ = writeln!(report, "\n{}", crate::control_study::study(&control)?);
-    print!("{report}");
+    crate::output::print(report.as_bytes())?;
     crate::output::write_output(Some(&args.out_dir.join("summary.txt")), &report)
 }
 

@@ -68,30 +68,30 @@ enum Format {
     Latex,
 }
 
-pub fn run(cmd: SymCommand) -> Result<()> {
-    match cmd {
+/// Runs a calculator command; returns the text to print (one line).
+pub fn run(cmd: SymCommand) -> Result<String> {
+    let text = match cmd {
         SymCommand::Diff { expr, var, opts } => {
             let mut ex = store(&opts)?;
             let e = parse(&mut ex, &expr)?;
             let Some(v) = ex.lookup(&var) else {
                 // A variable that does not occur: the derivative is zero.
-                println!("0");
-                return Ok(());
+                return Ok("0\n".into());
             };
             let d = ex.diff(e, v);
-            show(&mut ex, d, &opts)?;
+            show(&mut ex, d, &opts)?
         }
         SymCommand::Dt { expr, opts } => {
             let mut ex = store(&opts)?;
             let e = parse(&mut ex, &expr)?;
             let d = ex.dt(e);
-            show(&mut ex, d, &opts)?;
+            show(&mut ex, d, &opts)?
         }
         SymCommand::Canonical { expr, opts } => {
             let mut ex = store(&opts)?;
             let e = parse(&mut ex, &expr)?;
             let c = ex.canonical(e);
-            show(&mut ex, c, &opts)?;
+            show(&mut ex, c, &opts)?
         }
         SymCommand::Equivalent { a, b, opts } => {
             let mut ex = store(&opts)?;
@@ -104,7 +104,7 @@ pub fn run(cmd: SymCommand) -> Result<()> {
                     format!("numerically, at {points} seeded random points (not a proof)")
                 }
             };
-            println!("{} {how}", if v.equal { "equal" } else { "not equal" });
+            format!("{} {how}\n", if v.equal { "equal" } else { "not equal" })
         }
         SymCommand::Eval { expr, values, opts } => {
             let mut ex = store(&opts)?;
@@ -121,10 +121,10 @@ pub fn run(cmd: SymCommand) -> Result<()> {
                 given.push((s, value));
             }
             let value = ex.eval(e, &|s| given.iter().find(|g| g.0 == s).map(|g| g.1))?;
-            println!("{value}");
+            format!("{value}\n")
         }
-    }
-    Ok(())
+    };
+    Ok(text)
 }
 
 fn store(opts: &SymOpts) -> Result<Exprs> {
@@ -152,7 +152,8 @@ fn parse(ex: &mut Exprs, text: &str) -> Result<Id> {
 /// of text); larger ones are shared subexpressions that text would repeat exponentially.
 const MAX_PRINTED_NODES: u64 = 1_000_000;
 
-fn show(ex: &mut Exprs, e: Id, opts: &SymOpts) -> Result<()> {
+/// The result as a line of text or LaTeX.
+fn show(ex: &mut Exprs, e: Id, opts: &SymOpts) -> Result<String> {
     let e = if opts.canonical { ex.canonical(e) } else { e };
     let tree = ex.tree_size(e);
     if tree > MAX_PRINTED_NODES {
@@ -161,9 +162,8 @@ fn show(ex: &mut Exprs, e: Id, opts: &SymOpts) -> Result<()> {
             ex.dag_size(&[e])
         );
     }
-    match opts.format {
-        Format::Text => println!("{}", ex.to_text(e)),
-        Format::Latex => println!("{}", ex.to_latex(e)),
-    }
-    Ok(())
+    Ok(match opts.format {
+        Format::Text => format!("{}\n", ex.to_text(e)),
+        Format::Latex => format!("{}\n", ex.to_latex(e)),
+    })
 }

@@ -1,6 +1,7 @@
 //! How the `eom` binary writes its outputs: `-o` writes through (regular files replaced
 //! atomically with their mode and owner, symbolic links followed, devices and FIFOs written
-//! in place), `-o -` is standard output, and failures are clean errors naming the path.
+//! in place), `-o -` is standard output, failures are clean errors naming the path, and
+//! closed pipes never make it panic.
 #![cfg(unix)]
 
 use std::fs;
@@ -8,7 +9,7 @@ use std::io::Read;
 use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
 use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -316,4 +317,41 @@ fn an_unwritable_directory_is_a_clean_error_naming_the_path() {
     assert!(stderr(&o).contains(missing.to_str().unwrap()), "{}", stderr(&o));
     fs::set_permissions(&locked, fs::Permissions::from_mode(0o755)).unwrap();
     let _ = fs::remove_dir_all(&dir);
+}
+
+/// A pipe whose reading end is already closed, as after `eom … | true`.
+fn closed_pipe() -> Stdio {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    writer.into()
+}
+
+#[test]
+fn closed_pipes_never_make_eom_panic() {
+    let run = |args: &[&str], closed_out: bool, closed_err: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_eom"));
+        c.args(args).current_dir(root());
+        c.stdout(if closed_out { closed_pipe() } else { Stdio::null() });
+        c.stderr(if closed_err { closed_pipe() } else { Stdio::null() });
+        c.status().expect("eom runs").code()
+    };
+    let bad_model = "tests/malformed/unknown_symbol_near_miss.toml";
+    for (args, code) in [
+        // Errors on a closed stderr: the model error, one of ours, one of clap's.
+        (vec!["derive", bad_model], Some(1)),
+        (vec!["simulate", "models/wheel_rod.toml", "--set", "m_q=3"], Some(2)),
+        (vec!["derive", "--no-such-flag"], Some(2)),
+    ] {
+        assert_eq!(run(&args, false, true), code, "{args:?}, stderr closed");
+        assert_eq!(run(&args, true, true), code, "{args:?}, both closed");
+    }
+    for args in [
+        vec!["derive", "models/wheel_rod.toml"],
+        vec!["codegen", "models/wheel_rod.toml", "-o", "-"],
+        vec!["sym", "canonical", "sin(x)^2 + cos(x)^2"],
+        vec!["--help"],
+    ] {
+        assert_eq!(run(&args, true, false), Some(0), "{args:?}, stdout closed");
+        assert_eq!(run(&args, true, true), Some(0), "{args:?}, both closed");
+    }
 }
