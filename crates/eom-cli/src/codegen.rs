@@ -32,5 +32,5 @@ pub fn run(args: CodegenArgs) -> Result<(), Failure> {
         }
         other => Failure::Other(other.into()),
     })?;
-    crate::write_output(args.output.as_deref(), &source)
+    crate::output::write_output(args.output.as_deref(), &source)
 }

@@ -40,11 +40,11 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
     {
         let eq = crate::derive_model(path, eom_mech::Method::Lagrange)?;
         let name = &eq.system.name;
-        crate::write_output(
+        crate::output::write_output(
             Some(&args.out_dir.join(format!("{name}.md"))),
             &eom_report::markdown(&eq),
         )?;
-        crate::write_output(
+        crate::output::write_output(
             Some(&args.out_dir.join(format!("{name}.tex"))),
             &eom_report::latex(&eq),
         )?;
@@ -90,8 +90,14 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
             &format!("Step response, T = {torque} N m, from rest"),
             &[&a, &b],
         )?;
-        crate::write_output(Some(&args.out_dir.join(format!("{fig}_{}.csv", a.name))), &csv(&a))?;
-        crate::write_output(Some(&args.out_dir.join(format!("{fig}_{}.csv", b.name))), &csv(&b))?;
+        crate::output::write_output(
+            Some(&args.out_dir.join(format!("{fig}_{}.csv", a.name))),
+            &csv(&a),
+        )?;
+        crate::output::write_output(
+            Some(&args.out_dir.join(format!("{fig}_{}.csv", b.name))),
+            &csv(&b),
+        )?;
         let _ = writeln!(report, "{}", compare(fig, torque, &a, &b));
     }
     bar.finish_and_clear();
@@ -109,8 +115,8 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
     let control =
         crate::control_study::Config::new(&args.models_dir, &args.out_dir.join("control"));
     let _ = writeln!(report, "\n{}", crate::control_study::study(&control)?);
-    print!("{report}");
-    crate::write_output(Some(&args.out_dir.join("summary.txt")), &report)
+    crate::output::print(report.as_bytes())?;
+    crate::output::write_output(Some(&args.out_dir.join("summary.txt")), &report)
 }
 
 /// First time |φ| reaches `TILT`, by linear interpolation between samples.
