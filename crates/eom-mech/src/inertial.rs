@@ -173,28 +173,10 @@ pub(crate) fn lagrange_terms(
     (lagrange, residuals)
 }
 
-/// The canonical form of a product of canonical expressions: multiplied out term by term.
-/// The product of two canonical monomials is canonical unless a sine meets a sine
-/// (`sin² = 1 − cos²`) or a sum appears as a factor; only those go through
-/// [`Exprs::canonical`], which is what keeps this fast.
+/// The canonical form of a product of canonical expressions, multiplied out term by term
+/// ([`Exprs::canonical_product`]).
 pub(crate) fn product(ex: &mut Exprs, factors: &[Id]) -> Id {
-    let mut acc: Vec<Id> = vec![ex.one()];
-    for &f in factors {
-        let terms: Vec<Id> = match ex.node(f) {
-            Node::Add(ts) => ts.to_vec(),
-            _ if ex.is_zero(f) => return ex.zero(),
-            _ => vec![f],
-        };
-        let mut next = Vec::with_capacity(acc.len() * terms.len());
-        for &a in &acc {
-            for &b in &terms {
-                let m = ex.mul2(a, b);
-                next.push(if settled(ex, m) { m } else { ex.canonical(m) });
-            }
-        }
-        acc = next;
-    }
-    ex.add(&acc)
+    ex.canonical_product(factors)
 }
 
 /// The coefficients of a canonical `v` linear in the velocities, by velocity: the terms
@@ -237,27 +219,6 @@ fn coefficients(
         }
     }
     Some(by.into_iter().map(|(i, list)| (i, ex.add(&list))).collect())
-}
-
-/// Whether a product of canonical monomials is canonical as built.
-fn settled(ex: &Exprs, m: Id) -> bool {
-    let factor_ok = |f: Id| match ex.node(f) {
-        Node::Add(_) => false,
-        Node::Pow(b, k) => match ex.node(*b) {
-            Node::Add(_) => false,
-            Node::Call(eom_sym::Func::Sin, _) => {
-                ex.as_num(*k).is_none_or(|k| k < &eom_sym::Rational::int(2))
-            }
-            _ => true,
-        },
-        _ => true,
-    };
-    match ex.node(m) {
-        Node::Mul(fs) => fs.iter().all(|&f| factor_ok(f)),
-        // c·(a + b) distributed over a canonical sum.
-        Node::Add(_) => true,
-        _ => factor_ok(m),
-    }
 }
 
 /// `M_ij` (row `i`) and `Fᵢ` of a residual `r + Σ parts` whose canonical `r` holds the

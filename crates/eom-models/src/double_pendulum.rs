@@ -73,44 +73,39 @@ pub mod double_pendulum {
         ///
         /// ```text
         /// M[theta_1][theta_1] = l_1^2*m_1/3 + l_1^2*m_2
-        /// M[theta_1][theta_2] = l_1*l_2*m_2*cos(theta_1)*cos(theta_2)/2 + l_1*l_2*m_2*sin(theta_1)*sin(theta_2)/2
-        /// M[theta_2][theta_1] = l_1*l_2*m_2*cos(theta_1)*cos(theta_2)/2 + l_1*l_2*m_2*sin(theta_1)*sin(theta_2)/2
+        /// M[theta_1][theta_2] = l_1*l_2*m_2*cos(theta_1 - theta_2)/2
+        /// M[theta_2][theta_1] = l_1*l_2*m_2*cos(theta_1 - theta_2)/2
         /// M[theta_2][theta_2] = l_2^2*m_2/3
         /// ```
         pub fn mass_matrix(&self, q: &[F; N]) -> [[F; N]; N] {
             let Params { m_1, m_2, l_1, l_2, .. } = self.params;
             let [theta_1, theta_2] = *q;
             let t0 = l_1 * l_1;
-            let (t1, t2) = theta_1.sin_cos();
-            let (t3, t4) = theta_2.sin_cos();
-            let t5 = k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t4
-                + k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t3;
+            let t1 = (theta_1 - theta_2).cos();
+            let t2 = k::<F>(0.5) * l_1 * l_2 * m_2 * t1;
             [
-                [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t5],
-                [t5, k::<F>(0.3333333333333333) * l_2 * l_2 * m_2],
+                [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t2],
+                [t2, k::<F>(0.3333333333333333) * l_2 * l_2 * m_2],
             ]
         }
         /// The forcing `F(q, q̇, u)` of `M q̈ = F`:
         ///
         /// ```text
-        /// F[theta_1] = -g*l_1*m_1*sin(theta_1)/2 - g*l_1*m_2*sin(theta_1) + l_1*l_2*m_2*cos(theta_1)*sin(theta_2)*dot(theta_2)^2/2 - l_1*l_2*m_2*cos(theta_2)*sin(theta_1)*dot(theta_2)^2/2
-        /// F[theta_2] = -g*l_2*m_2*sin(theta_2)/2 - l_1*l_2*m_2*cos(theta_1)*sin(theta_2)*dot(theta_1)^2/2 + l_1*l_2*m_2*cos(theta_2)*sin(theta_1)*dot(theta_1)^2/2
+        /// F[theta_1] = -g*l_1*m_1*sin(theta_1)/2 - g*l_1*m_2*sin(theta_1) - l_1*l_2*m_2*sin(theta_1 - theta_2)*dot(theta_2)^2/2
+        /// F[theta_2] = -g*l_2*m_2*sin(theta_2)/2 + l_1*l_2*m_2*sin(theta_1 - theta_2)*dot(theta_1)^2/2
         /// ```
         pub fn forcing(&self, q: &[F; N], qd: &[F; N], u: &[F; NU]) -> [F; N] {
             let Params { m_1, m_2, l_1, l_2, g, .. } = self.params;
             let [theta_1, theta_2] = *q;
             let [dot_theta_1, dot_theta_2] = *qd;
-            let (t0, t1) = theta_1.sin_cos();
-            let (t2, t3) = theta_2.sin_cos();
-            let t4 = dot_theta_1 * dot_theta_1;
-            let t5 = dot_theta_2 * dot_theta_2;
+            let t0 = theta_1.sin();
+            let t1 = theta_2.sin();
+            let t2 = (theta_1 - theta_2).sin();
             [
                 -k::<F>(0.5) * g * l_1 * m_1 * t0 - g * l_1 * m_2 * t0
-                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t2 * t5
-                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t3 * t0 * t5,
-                -k::<F>(0.5) * g * l_2 * m_2 * t2
-                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t2 * t4
-                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t3 * t0 * t4,
+                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * dot_theta_2 * dot_theta_2,
+                -k::<F>(0.5) * g * l_2 * m_2 * t1
+                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * dot_theta_1 * dot_theta_1,
             ]
         }
         /// The input matrix `B = ∂F/∂u`, rows by coordinate, columns by input.
@@ -124,23 +119,20 @@ pub mod double_pendulum {
             let [theta_1, theta_2] = *q;
             let [dot_theta_1, dot_theta_2] = *qd;
             let t0 = l_1 * l_1;
-            let (t1, t2) = theta_1.sin_cos();
-            let (t3, t4) = theta_2.sin_cos();
-            let t5 = dot_theta_1 * dot_theta_1;
-            let t6 = dot_theta_2 * dot_theta_2;
-            let t7 = k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t4
-                + k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t3;
+            let t1 = theta_1.sin();
+            let t2 = theta_2.sin();
+            let t3 = theta_1 - theta_2;
+            let (t4, t5) = t3.sin_cos();
+            let t6 = k::<F>(0.5) * l_1 * l_2 * m_2 * t5;
             let eom_m = [
-                [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t7],
-                [t7, k::<F>(0.3333333333333333) * l_2 * l_2 * m_2],
+                [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t6],
+                [t6, k::<F>(0.3333333333333333) * l_2 * l_2 * m_2],
             ];
             let eom_f = [
                 -k::<F>(0.5) * g * l_1 * m_1 * t1 - g * l_1 * m_2 * t1
-                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t3 * t6
-                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t4 * t1 * t6,
-                -k::<F>(0.5) * g * l_2 * m_2 * t3
-                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t3 * t5
-                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t4 * t1 * t5,
+                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t4 * dot_theta_2 * dot_theta_2,
+                -k::<F>(0.5) * g * l_2 * m_2 * t2
+                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t4 * dot_theta_1 * dot_theta_1,
             ];
             solve(&eom_m, &eom_f)
         }
@@ -152,19 +144,17 @@ pub mod double_pendulum {
         /// The kinetic energy `K`:
         ///
         /// ```text
-        /// l_1^2*m_1*dot(theta_1)^2/6 + l_1^2*m_2*dot(theta_1)^2/2 + l_1*l_2*m_2*cos(theta_1)*cos(theta_2)*dot(theta_1)*dot(theta_2)/2 + l_1*l_2*m_2*sin(theta_1)*sin(theta_2)*dot(theta_1)*dot(theta_2)/2 + l_2^2*m_2*dot(theta_2)^2/6
+        /// l_1^2*m_1*dot(theta_1)^2/6 + l_1^2*m_2*dot(theta_1)^2/2 + l_1*l_2*m_2*cos(theta_1 - theta_2)*dot(theta_1)*dot(theta_2)/2 + l_2^2*m_2*dot(theta_2)^2/6
         /// ```
         pub fn kinetic_energy(&self, q: &[F; N], qd: &[F; N]) -> F {
             let Params { m_1, m_2, l_1, l_2, .. } = self.params;
             let [theta_1, theta_2] = *q;
             let [dot_theta_1, dot_theta_2] = *qd;
             let t0 = l_1 * l_1;
-            let (t1, t2) = theta_1.sin_cos();
-            let (t3, t4) = theta_2.sin_cos();
-            let t5 = dot_theta_1 * dot_theta_1;
-            k::<F>(0.16666666666666666) * t0 * m_1 * t5 + k::<F>(0.5) * t0 * m_2 * t5
-                + k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t4 * dot_theta_1 * dot_theta_2
-                + k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t3 * dot_theta_1 * dot_theta_2
+            let t1 = dot_theta_1 * dot_theta_1;
+            let t2 = (theta_1 - theta_2).cos();
+            k::<F>(0.16666666666666666) * t0 * m_1 * t1 + k::<F>(0.5) * t0 * m_2 * t1
+                + k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * dot_theta_1 * dot_theta_2
                 + k::<F>(0.16666666666666666) * l_2 * l_2 * m_2 * dot_theta_2
                     * dot_theta_2
         }
@@ -194,40 +184,37 @@ pub mod double_pendulum {
             let Params { m_1, m_2, l_1, l_2, g, .. } = self.params;
             let [theta_1, theta_2, dot_theta_1, dot_theta_2] = *x;
             let t0 = l_1 * l_1;
-            let (t1, t2) = theta_1.sin_cos();
-            let (t3, t4) = theta_2.sin_cos();
-            let t5 = dot_theta_1 * dot_theta_1;
-            let t6 = dot_theta_2 * dot_theta_2;
-            let t7 = k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t4
-                + k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t3;
+            let t1 = theta_1.sin();
+            let t2 = theta_2.sin();
+            let t3 = theta_1 - theta_2;
+            let (t4, t5) = t3.sin_cos();
+            let t6 = k::<F>(0.5) * l_1 * l_2 * m_2 * t5;
             let eom_m = [
-                [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t7],
-                [t7, k::<F>(0.3333333333333333) * l_2 * l_2 * m_2],
+                [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t6],
+                [t6, k::<F>(0.3333333333333333) * l_2 * l_2 * m_2],
             ];
             let eom_f = [
                 -k::<F>(0.5) * g * l_1 * m_1 * t1 - g * l_1 * m_2 * t1
-                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t3 * t6
-                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t4 * t1 * t6,
-                -k::<F>(0.5) * g * l_2 * m_2 * t3
-                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t3 * t5
-                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t4 * t1 * t5,
+                    - k::<F>(0.5) * l_1 * l_2 * m_2 * t4 * dot_theta_2 * dot_theta_2,
+                -k::<F>(0.5) * g * l_2 * m_2 * t2
+                    + k::<F>(0.5) * l_1 * l_2 * m_2 * t4 * dot_theta_1 * dot_theta_1,
             ];
             let eom_a = solve(&eom_m, &eom_f);
+            let t7 = theta_1.cos();
+            let t8 = theta_2.cos();
+            let t9 = dot_theta_1 * dot_theta_1;
+            let t10 = dot_theta_2 * dot_theta_2;
             let mut eom_j = [[F::zero(); NX]; NX];
             eom_j[0][2] = F::one();
             eom_j[1][3] = F::one();
             let eom_y = solve(
                 &eom_m,
                 &[
-                    -k::<F>(0.5) * eom_a[1] * l_1 * l_2 * m_2 * t2 * t3
-                        + k::<F>(0.5) * eom_a[1] * l_1 * l_2 * m_2 * t4 * t1
-                        - k::<F>(0.5) * g * l_1 * m_1 * t2 - g * l_1 * m_2 * t2
-                        - k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t4 * t6
-                        - k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t3 * t6,
-                    -k::<F>(0.5) * eom_a[0] * l_1 * l_2 * m_2 * t2 * t3
-                        + k::<F>(0.5) * eom_a[0] * l_1 * l_2 * m_2 * t4 * t1
-                        + k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t4 * t5
-                        + k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t3 * t5,
+                    k::<F>(0.5) * eom_a[1] * l_1 * l_2 * m_2 * t4
+                        - k::<F>(0.5) * g * l_1 * m_1 * t7 - g * l_1 * m_2 * t7
+                        - k::<F>(0.5) * l_1 * l_2 * m_2 * t5 * t10,
+                    k::<F>(0.5) * eom_a[0] * l_1 * l_2 * m_2 * t4
+                        + k::<F>(0.5) * l_1 * l_2 * m_2 * t5 * t9,
                 ],
             );
             eom_j[2][0] = eom_y[0];
@@ -235,36 +222,21 @@ pub mod double_pendulum {
             let eom_y = solve(
                 &eom_m,
                 &[
-                    k::<F>(0.5) * eom_a[1] * l_1 * l_2 * m_2 * t2 * t3
-                        - k::<F>(0.5) * eom_a[1] * l_1 * l_2 * m_2 * t4 * t1
-                        + k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t4 * t6
-                        + k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t3 * t6,
-                    k::<F>(0.5) * eom_a[0] * l_1 * l_2 * m_2 * t2 * t3
-                        - k::<F>(0.5) * eom_a[0] * l_1 * l_2 * m_2 * t4 * t1
-                        - k::<F>(0.5) * g * l_2 * m_2 * t4
-                        - k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t4 * t5
-                        - k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t3 * t5,
+                    -k::<F>(0.5) * eom_a[1] * l_1 * l_2 * m_2 * t4
+                        + k::<F>(0.5) * l_1 * l_2 * m_2 * t5 * t10,
+                    -k::<F>(0.5) * eom_a[0] * l_1 * l_2 * m_2 * t4
+                        - k::<F>(0.5) * g * l_2 * m_2 * t8
+                        - k::<F>(0.5) * l_1 * l_2 * m_2 * t5 * t9,
                 ],
             );
             eom_j[2][1] = eom_y[0];
             eom_j[3][1] = eom_y[1];
-            let eom_y = solve(
-                &eom_m,
-                &[
-                    F::zero(),
-                    -l_1 * l_2 * m_2 * t2 * t3 * dot_theta_1
-                        + l_1 * l_2 * m_2 * t4 * t1 * dot_theta_1,
-                ],
-            );
+            let eom_y = solve(&eom_m, &[F::zero(), l_1 * l_2 * m_2 * t4 * dot_theta_1]);
             eom_j[2][2] = eom_y[0];
             eom_j[3][2] = eom_y[1];
             let eom_y = solve(
                 &eom_m,
-                &[
-                    l_1 * l_2 * m_2 * t2 * t3 * dot_theta_2
-                        - l_1 * l_2 * m_2 * t4 * t1 * dot_theta_2,
-                    F::zero(),
-                ],
+                &[-(l_1 * l_2 * m_2 * t4 * dot_theta_2), F::zero()],
             );
             eom_j[2][3] = eom_y[0];
             eom_j[3][3] = eom_y[1];
@@ -276,13 +248,11 @@ pub mod double_pendulum {
             let Params { m_1, m_2, l_1, l_2, .. } = self.params;
             let [theta_1, theta_2, _, _] = *x;
             let t0 = l_1 * l_1;
-            let (t1, t2) = theta_1.sin_cos();
-            let (t3, t4) = theta_2.sin_cos();
-            let t5 = k::<F>(0.5) * l_1 * l_2 * m_2 * t2 * t4
-                + k::<F>(0.5) * l_1 * l_2 * m_2 * t1 * t3;
+            let t1 = (theta_1 - theta_2).cos();
+            let t2 = k::<F>(0.5) * l_1 * l_2 * m_2 * t1;
             let eom_m = [
-                [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t5],
-                [t5, k::<F>(0.3333333333333333) * l_2 * l_2 * m_2],
+                [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t2],
+                [t2, k::<F>(0.3333333333333333) * l_2 * l_2 * m_2],
             ];
             let mut eom_b = [[F::zero(); NU]; NX];
             let _ = &eom_m;

@@ -1,20 +1,23 @@
 //! Expansion and the canonical form for mechanics: sums of rational × products of powers,
-//! angle sums expanded into sines and cosines of their terms, and `sin² = 1 − cos²`.
+//! and the sines and cosines of each monomial in the form of [`crate::harmonic`]: products
+//! of sines and cosines of different angles reduced to sums (`cos θ₁ cos θ₂ + sin θ₁ sin θ₂`
+//! is `cos(θ₁ − θ₂)`), angle sums kept whole (`sin(q₁ + q₂)` is one term), and the
+//! harmonics of one direction `g` written in `cos g` and `sin g` (power 0 or 1).
 //!
-//! In the ring ℚ(params)[sin θ, cos θ, cos⁻¹θ] / (sin² + cos² − 1) every element has exactly
-//! one representation in which `sin θ` appears to the power 0 or 1 in each monomial; that
-//! is the form reached here, so two expressions equal in value that are polynomials in the
-//! sines and cosines of the coordinates become the same node.
+//! Trigonometric polynomials have a unique Fourier series, and the form is a function of
+//! it, so two expressions equal in value that are polynomials in sines and cosines of
+//! rational combinations of angles (with coefficients rational functions of the other
+//! symbols) become the same node. Sines and cosines of arguments that hold functions
+//! (`sin(sin(8 q))`) stay atoms related only by `sin² = 1 − cos²`, as do negative powers of
+//! sines and cosines.
 
 use std::collections::HashMap;
 
+use crate::harmonic::Wave;
 use crate::{Exprs, Func, Id, Node};
 
 /// Integer powers of sums up to this are multiplied out; larger ones stay factored.
 const MAX_EXPAND_POWER: i64 = 16;
-
-/// Multiple angles `sin(k x)` are expanded up to this `k`; larger ones stay atoms.
-const MAX_MULTIPLE: i64 = 32;
 
 /// A product of sums is multiplied out when that makes at most this many products of
 /// terms; a larger one stays a product (of sums in form). The equations of a 64-link chain
@@ -36,6 +39,8 @@ pub(crate) struct CanonCache {
     expand: HashMap<Id, Id>,
     canonical: HashMap<Id, Id>,
     trig: HashMap<(Func, Id), Id>,
+    /// Whether an argument holds a function call (then its sine and cosine stay atoms).
+    holds_call: HashMap<Id, bool>,
 }
 
 impl Exprs {
@@ -112,8 +117,25 @@ impl Exprs {
                 }
             }
         };
-        self.cache(mode).insert(e, r);
+        let cache = self.cache(mode);
+        cache.insert(e, r);
+        // A form is its own form: re-canonicalizing a result costs a lookup.
+        cache.insert(r, r);
         r
+    }
+
+    /// The canonical form of the product of expressions that are in canonical form,
+    /// multiplied out term by term: what [`Exprs::canonical`] of their product gives,
+    /// without walking the factors again.
+    pub fn canonical_product(&mut self, factors: &[Id]) -> Id {
+        let mut acc = self.one();
+        for &f in factors {
+            if self.is_zero(f) {
+                return self.zero();
+            }
+            acc = self.expand_product(acc, f, Mode::Canonical);
+        }
+        acc
     }
 
     /// The terms of a sum, or the expression itself as the only term.
@@ -202,7 +224,9 @@ impl Exprs {
         }
     }
 
-    /// Rewrites `sin(a)^k`, `k ≥ 2`, inside a monomial as `sin(a)^(k mod 2) (1 − cos²a)^(k/2)`.
+    /// A monomial's sines and cosines in canonical form: those of angles by the Fourier
+    /// series of their product (unless already in form), `sin(a)^k`, `k ≥ 2`, of an
+    /// argument that holds a function as `sin(a)^(k mod 2) (1 − cos²a)^(k/2)`.
     fn reduce(&mut self, m: Id, mode: Mode) -> Id {
         if mode == Mode::Expand {
             return m;
@@ -212,42 +236,56 @@ impl Exprs {
                 let ts: Vec<Id> = ts.iter().map(|&t| self.reduce(t, mode)).collect();
                 self.add(&ts)
             }
-            Node::Pow(..) | Node::Mul(_) => {
+            Node::Pow(..) | Node::Mul(_) | Node::Call(..) => {
                 let factors: Vec<Id> = match self.node(m) {
                     Node::Mul(fs) => fs.to_vec(),
                     _ => vec![m],
                 };
                 let mut keep = Vec::with_capacity(factors.len());
+                let mut waves = Vec::new();
                 let mut expansions = Vec::new();
                 for f in factors {
-                    match *self.node(f) {
-                        Node::Pow(s, k) => {
-                            match (self.node(s), self.as_num(k).and_then(|k| k.to_i64())) {
-                                (Node::Call(Func::Sin, a), Some(k))
-                                    if (2..=MAX_EXPAND_POWER).contains(&k) =>
-                                {
-                                    let a = *a;
-                                    if k % 2 == 1 {
-                                        keep.push(s);
-                                    }
-                                    let c = self.cos(a);
-                                    let c2 = self.powi(c, 2);
-                                    let one = self.one();
-                                    let base = self.sub(one, c2);
-                                    let mut acc = self.one();
-                                    for _ in 0..k / 2 {
-                                        acc = self.expand_product(acc, base, Mode::Expand);
-                                    }
-                                    expansions.push(acc);
-                                }
-                                _ => keep.push(f),
+                    match self.trig_factor(f) {
+                        Some((wave, a, k)) if !self.holds_call(a) => waves.push((wave, a, k)),
+                        Some((Wave::Sin, a, k)) if k >= 2 && i64::from(k) <= MAX_EXPAND_POWER => {
+                            let s = self.sin(a);
+                            if k % 2 == 1 {
+                                keep.push(s);
                             }
+                            let c = self.cos(a);
+                            let c2 = self.powi(c, 2);
+                            let one = self.one();
+                            let base = self.sub(one, c2);
+                            let mut acc = self.one();
+                            for _ in 0..k / 2 {
+                                acc = self.expand_product(acc, base, Mode::Expand);
+                            }
+                            expansions.push(acc);
                         }
                         _ => keep.push(f),
                     }
                 }
-                if expansions.is_empty() {
+                if expansions.is_empty() && self.trig_settled(&waves) {
                     return m;
+                }
+                if !waves.is_empty() {
+                    match self.trig_canonical(&waves) {
+                        Some(terms) => {
+                            let terms: Vec<Id> = terms
+                                .into_iter()
+                                .map(|(c, t)| {
+                                    let c = self.num(c);
+                                    self.mul2(c, t)
+                                })
+                                .collect();
+                            expansions.push(self.add(&terms));
+                        }
+                        // Too many harmonics: the factors stay as they are.
+                        None => keep.extend(waves.iter().map(|&(w, a, k)| {
+                            let f = if w == Wave::Sin { self.sin(a) } else { self.cos(a) };
+                            self.powi(f, i64::from(k))
+                        })),
+                    }
                 }
                 let mut acc = self.mul(&keep);
                 for x in expansions {
@@ -259,63 +297,37 @@ impl Exprs {
         }
     }
 
-    /// `sin(a)` or `cos(a)` with sums and integer multiples in `a` expanded.
+    /// Whether an expression holds a function call anywhere (memoized).
+    fn holds_call(&mut self, a: Id) -> bool {
+        if let Some(&v) = self.canon_cache.holds_call.get(&a) {
+            return v;
+        }
+        let v = self.reachable(&[a]).iter().any(|&id| matches!(self.node(id), Node::Call(..)));
+        self.canon_cache.holds_call.insert(a, v);
+        v
+    }
+
+    /// `sin(a)` or `cos(a)` in canonical form, for a canonical `a`: the argument's
+    /// harmonic written along its direction (`sin 2x = 2 sin x cos x`, `cos(x − y)` whole).
+    /// An argument that holds a function (as in `sin(sin(8q))`) stays an atom.
     fn expand_trig(&mut self, f: Func, a: Id) -> Id {
         if let Some(&r) = self.canon_cache.trig.get(&(f, a)) {
             return r;
         }
-        if self.is_negative_form(a) {
-            // Parity first, so that `sin(-3*x)` (a term split off an angle sum) is expanded
-            // like `sin(3*x)`: sin(−a) = −sin a, cos(−a) = cos a.
-            let na = self.neg(a);
-            let r = self.expand_trig(f, na);
-            let r = if f == Func::Sin { self.neg(r) } else { r };
-            self.canon_cache.trig.insert((f, a), r);
-            return r;
-        }
-        // Only angles are expanded: sums and multiples of symbols (what mechanics has). An
-        // argument that itself holds a function, as in sin(sin(8q)), stays an atom; expanding
-        // it would grow exponentially.
-        let angle = !self.reachable(&[a]).iter().any(|&id| matches!(self.node(id), Node::Call(..)));
-        let split = match self.node(a).clone() {
-            _ if !angle => None,
-            Node::Add(ts) => {
-                let rest = self.add(&ts[1..]);
-                Some((ts[0], rest))
-            }
-            Node::Mul(fs) => match self.as_num(fs[0]).and_then(|c| c.to_i64()) {
-                Some(c) if (2..=MAX_MULTIPLE).contains(&c) => {
-                    // sin(c·x) = sin(x + (c−1)·x), where x is the rest of the product.
-                    let (x, _) = self.split_coefficient(a);
-                    let c1 = self.int(c - 1);
-                    let rest = self.mul2(c1, x);
-                    Some((x, rest))
-                }
-                _ => None,
-            },
-            _ => None,
-        };
-        let r = match split {
-            None => self.call(f, a),
-            Some((x, y)) => {
-                let (sx, cx) = (self.expand_trig(Func::Sin, x), self.expand_trig(Func::Cos, x));
-                let (sy, cy) = (self.expand_trig(Func::Sin, y), self.expand_trig(Func::Cos, y));
-                let mode = Mode::Canonical;
-                match f {
-                    // sin(x + y) = sin x cos y + cos x sin y
-                    Func::Sin => {
-                        let p = self.expand_product(sx, cy, mode);
-                        let q = self.expand_product(cx, sy, mode);
-                        self.add2(p, q)
-                    }
-                    // cos(x + y) = cos x cos y − sin x sin y
-                    _ => {
-                        let p = self.expand_product(cx, cy, mode);
-                        let q = self.expand_product(sx, sy, mode);
-                        self.sub(p, q)
-                    }
-                }
-            }
+        let r = if self.holds_call(a) {
+            self.call(f, a)
+        } else {
+            let wave = if f == Func::Sin { Wave::Sin } else { Wave::Cos };
+            let terms: Vec<Id> = self
+                .trig_canonical(&[(wave, a, 1)])
+                .expect("one harmonic")
+                .into_iter()
+                .map(|(c, t)| {
+                    let c = self.num(c);
+                    self.mul2(c, t)
+                })
+                .collect();
+            self.add(&terms)
         };
         self.canon_cache.trig.insert((f, a), r);
         r

@@ -404,7 +404,7 @@ impl Exprs {
 
     /// The order of two non-number terms in a sum, by their coefficient-free parts (see
     /// [`Exprs::cmp_factor_lists`]).
-    fn cmp_rest(&self, a: Id, b: Id) -> Ordering {
+    pub(crate) fn cmp_rest(&self, a: Id, b: Id) -> Ordering {
         if a == b {
             return Ordering::Equal;
         }

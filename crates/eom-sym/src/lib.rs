@@ -32,6 +32,7 @@ mod error;
 mod eval;
 mod exprs;
 mod factor;
+mod harmonic;
 mod latex;
 mod node;
 mod number;

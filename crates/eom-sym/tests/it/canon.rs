@@ -70,13 +70,16 @@ fn pythagoras_reduces_to_one() {
 }
 
 #[test]
-fn angle_sums_expand() {
+fn angle_sums_stay_whole_and_multiples_expand() {
     let mut ex = paper_store();
     let (x, phi) = (s(&mut ex, "x"), s(&mut ex, "phi"));
     let sum = ex.sub(x, phi);
     let lhs = ex.cos(sum);
     let c = ex.canonical(lhs);
-    assert_eq!(ex.to_text(c), "cos(phi)*cos(x) + sin(phi)*sin(x)");
+    assert_eq!(ex.to_text(c), "cos(phi - x)");
+    // Its expansion is the same node.
+    let expanded = ex.parse("cos(phi)*cos(x) + sin(phi)*sin(x)").unwrap();
+    assert_eq!(ex.canonical(expanded), c);
     // sin(2x) = 2 sin x cos x
     let two = ex.int(2);
     let x2 = ex.mul2(two, x);

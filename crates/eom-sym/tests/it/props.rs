@@ -524,10 +524,8 @@ fn negative_multiples_in_angle_sums_are_expanded() {
     let (ca, cb) = (ex.canonical(a), ex.canonical(b));
     assert_eq!(ca, cb, "{} vs {}", ex.to_text(ca), ex.to_text(cb));
     assert_eq!(ex.canonical(ca), ca);
-    let want = ex
-        .parse("-4*cos(m)*cos(u)^2*sin(u) + cos(m)*sin(u) + 4*cos(u)^3*sin(m) - 3*cos(u)*sin(m)")
-        .unwrap();
-    assert_eq!(ca, want, "{}", ex.to_text(ca));
+    // An angle sum stays whole: the frequency m − 3u is its own direction.
+    assert_eq!(ex.to_text(ca), "sin(m - 3*u)");
 }
 
 /// `(s^(3/2))² = s³` and `√s·√s = s` arise while multiplying out; the sum they leave as a
