@@ -19,4 +19,4 @@ mod write;
 pub use derive::{DeriveError, derive, derive_file, derive_str};
 pub use diag::{Diagnostic, ModelError, line_col};
 pub use load::{load_file, load_str};
-pub use write::{chain_file, to_toml};
+pub use write::{chain_file, chain_file_in, to_toml};
