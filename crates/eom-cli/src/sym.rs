@@ -100,6 +100,12 @@ pub fn run(cmd: SymCommand) -> Result<String> {
             let v = ex.equivalent(a, b);
             let how = match v.method {
                 eom_sym::Method::Canonical => "by canonical form".to_string(),
+                eom_sym::Method::Randomized { draws, error_log2: i32::MIN } => format!(
+                    "exactly, at a random point of the integers modulo 2^61 − 1 ({draws} drawn; certain)"
+                ),
+                eom_sym::Method::Randomized { draws, error_log2 } => format!(
+                    "exactly, at {draws} random points of the integers modulo 2^61 − 1 (a randomized proof: wrong with probability at most 2^{error_log2})"
+                ),
                 eom_sym::Method::Numeric { points } => {
                     format!("numerically, at {points} seeded random points (not a proof)")
                 }

@@ -250,7 +250,10 @@ pub fn chain_in(base: Base, angles: Angles, links_spec: &[Link]) -> Result<Syste
                 &match i {
                     1 => "Angle of link 1 from the upward vertical, counter-clockwise positive"
                         .to_string(),
-                    _ => format!("Angle of link {i} relative to link {}, counter-clockwise positive", i - 1),
+                    _ => format!(
+                        "Angle of link {i} relative to link {}, counter-clockwise positive",
+                        i - 1
+                    ),
                 },
             )?,
         });

@@ -44,30 +44,50 @@ pub fn compare(a: &Equations, b: &Equations) -> Agreement {
         pairs.push((format!("F[{}]", names[i]), a.forcing[i], memo[&b.forcing[i]]));
     }
     let mut differences = Vec::new();
-    let mut canonical = true;
-    let mut points = usize::MAX;
+    let mut methods = Vec::with_capacity(pairs.len());
     for (what, x, y) in pairs {
         let v = ex.equivalent(x, y);
         if !v.equal {
             differences.push(what);
         }
-        if let eom_sym::Method::Numeric { points: p } = v.method {
-            canonical = false;
-            points = points.min(p);
-        }
+        methods.push(v.method);
     }
     if a.dof() != b.dof() {
         differences.push("the number of coordinates".to_string());
     }
-    Agreement {
-        equal: differences.is_empty(),
-        method: if canonical {
-            eom_sym::Method::Canonical
-        } else {
-            eom_sym::Method::Numeric { points }
-        },
-        differences,
+    Agreement { equal: differences.is_empty(), method: weakest(&methods), differences }
+}
+
+/// The proof of all entries together: canonical if every entry's was; else numeric if any
+/// was (with the fewest points any entry agreed at); else randomized, with the union bound
+/// on the probability that any verdict "equal" is wrong (certain verdicts add nothing).
+fn weakest(methods: &[eom_sym::Method]) -> eom_sym::Method {
+    use eom_sym::Method;
+    let numeric = methods.iter().filter_map(|m| match m {
+        Method::Numeric { points } => Some(*points),
+        _ => None,
+    });
+    if let Some(points) = numeric.min() {
+        return Method::Numeric { points };
     }
+    let randomized: Vec<(u32, i32)> = methods
+        .iter()
+        .filter_map(|m| match m {
+            Method::Randomized { draws, error_log2 } => Some((*draws, *error_log2)),
+            _ => None,
+        })
+        .collect();
+    if randomized.is_empty() {
+        return Method::Canonical;
+    }
+    let draws = randomized.iter().map(|r| r.0).min().unwrap_or(0);
+    let uncertain: Vec<i32> = randomized.iter().map(|r| r.1).filter(|&e| e != i32::MIN).collect();
+    let error_log2 = match uncertain.iter().max() {
+        None => i32::MIN,
+        // Σ 2^eᵢ ≤ k · 2^max ≤ 2^(max + ⌈log₂ k⌉).
+        Some(&max) => max + (usize::BITS - (uncertain.len() - 1).leading_zeros()) as i32,
+    };
+    Method::Randomized { draws, error_log2 }
 }
 
 /// Rebuilds the expressions `roots` of `src` in `dst`, symbols matched by name and kind.

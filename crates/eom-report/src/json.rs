@@ -59,6 +59,7 @@ pub fn json_both(l: &Equations, n: &Equations, a: &Agreement) -> Value {
     }
     let (method, points) = match a.method {
         eom_sym::Method::Canonical => ("canonical", Value::Null),
+        eom_sym::Method::Randomized { draws, .. } => ("randomized", json!(draws)),
         eom_sym::Method::Numeric { points } => ("numeric", json!(points)),
     };
     out["agreement"] = json!({
@@ -67,5 +68,10 @@ pub fn json_both(l: &Equations, n: &Equations, a: &Agreement) -> Value {
         "points": points,
         "differences": a.differences,
     });
+    if let eom_sym::Method::Randomized { error_log2, .. } = a.method
+        && error_log2 != i32::MIN
+    {
+        out["agreement"]["error_log2"] = json!(error_log2);
+    }
     out
 }

@@ -419,6 +419,14 @@ fn reactions_section(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
 pub(crate) fn verdict(a: &Agreement) -> String {
     let how = match a.method {
         eom_sym::Method::Canonical => "by canonical form, entry by entry (a proof)".to_string(),
+        eom_sym::Method::Randomized { draws, error_log2 } => format!(
+            "by canonical form where it is small enough, else exactly, by evaluation over the integers modulo 2^61 − 1 at {draws} or more independent random points (a randomized proof{})",
+            if error_log2 == i32::MIN {
+                String::new()
+            } else {
+                format!(": the chance that an entry called equal is not is at most 2^{error_log2}")
+            }
+        ),
         eom_sym::Method::Numeric { points } => format!(
             "numerically, at {points} random points for the entries whose canonical forms differ (evidence, not a proof)"
         ),

@@ -34,8 +34,29 @@ enum Mode {
     Canonical,
 }
 
+/// A bound on the work of canonical forms within a scope: the number of products of terms
+/// they may form. Once it is spent, canonical forms stop multiplying out (what they return
+/// is equal in value, not canonical) and the scope's owner is told, so that it can take
+/// another route or report the bound, instead of running for minutes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// Products of terms allowed.
+    pub limit: u64,
+    /// Products of terms formed so far.
+    pub used: u64,
+}
+
+impl Budget {
+    /// Whether the work went past the limit.
+    pub fn exceeded(&self) -> bool {
+        self.used > self.limit
+    }
+}
+
 #[derive(Default, Debug, Clone)]
 pub(crate) struct CanonCache {
+    /// The bound of the current scope, if any.
+    budget: Option<Budget>,
     expand: HashMap<Id, Id>,
     canonical: HashMap<Id, Id>,
     trig: HashMap<(Func, Id), Id>,
@@ -44,6 +65,43 @@ pub(crate) struct CanonCache {
 }
 
 impl Exprs {
+    /// Bounds the work of canonical forms from now on to `limit` products of terms (see
+    /// [`Budget`]), or lifts the bound (`None`); returns the bound that was in force, so
+    /// that scopes nest. Results computed past the bound are not cached.
+    pub fn set_budget(&mut self, limit: Option<u64>) -> Option<Budget> {
+        let old = self.canon_cache.budget.take();
+        self.canon_cache.budget = limit.map(|limit| Budget { limit, used: 0 });
+        old
+    }
+
+    /// The bound in force and the work done under it.
+    pub fn budget(&self) -> Option<Budget> {
+        self.canon_cache.budget
+    }
+
+    /// Puts back a bound that [`Exprs::set_budget`] returned, charged with the work done
+    /// since (so a nested scope's work counts in the outer one).
+    pub fn restore_budget(&mut self, outer: Option<Budget>) {
+        let inner = self.canon_cache.budget.map_or(0, |b| b.used);
+        self.canon_cache.budget = outer.map(|b| Budget { used: b.used.saturating_add(inner), ..b });
+    }
+
+    /// Whether the bound in force has been spent: canonical forms no longer multiply out.
+    pub fn over_budget(&self) -> bool {
+        self.canon_cache.budget.is_some_and(|b| b.exceeded())
+    }
+
+    /// Charges `n` products of terms to the bound; false once it is spent.
+    pub(crate) fn spend(&mut self, n: usize) -> bool {
+        match &mut self.canon_cache.budget {
+            None => true,
+            Some(b) => {
+                b.used = b.used.saturating_add(n as u64);
+                !b.exceeded()
+            }
+        }
+    }
+
     /// Multiplies out products and integer powers of sums (arguments of functions too).
     pub fn expand(&mut self, e: Id) -> Id {
         self.canon_rec(e, Mode::Expand)
@@ -117,10 +175,12 @@ impl Exprs {
                 }
             }
         };
-        let cache = self.cache(mode);
-        cache.insert(e, r);
-        // A form is its own form: re-canonicalizing a result costs a lookup.
-        cache.insert(r, r);
+        if !self.over_budget() {
+            let cache = self.cache(mode);
+            cache.insert(e, r);
+            // A form is its own form: re-canonicalizing a result costs a lookup.
+            cache.insert(r, r);
+        }
         r
     }
 
@@ -150,9 +210,13 @@ impl Exprs {
     fn expand_product(&mut self, a: Id, b: Id, mode: Mode) -> Id {
         let (ta, tb) = (self.terms(a), self.terms(b));
         if ta.len() == 1 && tb.len() == 1 {
+            if !self.spend(1) {
+                return self.mul2(a, b);
+            }
             return self.monomial_product(a, b, mode);
         }
-        if ta.len().saturating_mul(tb.len()) > MAX_PRODUCT_TERMS {
+        if ta.len().saturating_mul(tb.len()) > MAX_PRODUCT_TERMS || !self.spend(ta.len() * tb.len())
+        {
             return self.mul2(a, b);
         }
         let mut out = Vec::with_capacity(ta.len() * tb.len());
@@ -265,7 +329,7 @@ impl Exprs {
                         _ => keep.push(f),
                     }
                 }
-                if expansions.is_empty() && self.trig_settled(&waves) {
+                if (expansions.is_empty() && self.trig_settled(&waves)) || self.over_budget() {
                     return m;
                 }
                 if !waves.is_empty() {
@@ -314,6 +378,9 @@ impl Exprs {
         if let Some(&r) = self.canon_cache.trig.get(&(f, a)) {
             return r;
         }
+        if self.over_budget() {
+            return self.call(f, a);
+        }
         let r = if self.holds_call(a) {
             self.call(f, a)
         } else {
@@ -329,7 +396,9 @@ impl Exprs {
                 .collect();
             self.add(&terms)
         };
-        self.canon_cache.trig.insert((f, a), r);
+        if !self.over_budget() {
+            self.canon_cache.trig.insert((f, a), r);
+        }
         r
     }
 }

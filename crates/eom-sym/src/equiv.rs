@@ -7,6 +7,16 @@ use crate::{Exprs, Id, SymbolKind};
 pub enum Method {
     /// The canonical forms were compared: the verdict is a proof.
     Canonical,
+    /// The difference was evaluated exactly over a prime field at random points
+    /// (Schwartz–Zippel, see [`Exprs::equivalent`]): a verdict "different" is certain, a
+    /// verdict "equal" wrong with probability at most `2^error_log2`.
+    Randomized {
+        /// Independent random points at which the difference was evaluated.
+        draws: u32,
+        /// For "equal", the base-2 logarithm of the bound on the probability of error (at
+        /// most −60); `i32::MIN` for "different", which is certain.
+        error_log2: i32,
+    },
     /// The canonical forms differ but are not visibly unequal, so both sides were evaluated
     /// at `points` seeded pseudo-random points: strong evidence, not a proof.
     Numeric {
@@ -27,18 +37,49 @@ pub struct Equivalence {
 /// Points at which the numeric fallback evaluates.
 const POINTS: usize = 24;
 
+/// Products of terms the canonical form of a difference may form before
+/// [`Exprs::equivalent`] turns to the randomized test.
+const CANONICAL_BUDGET: u64 = 20_000;
+
+/// Differences of more distinct nodes than this go to the randomized test directly: their
+/// canonical forms are rarely small, and the test's cost is linear in the DAG.
+const CANONICAL_MAX_NODES: usize = 4_000;
+
 impl Exprs {
-    /// Whether `a` and `b` are equal in value: by canonical form where that decides it,
-    /// else by evaluation at seeded random points (parameters in [0.5, 2], other symbols in
-    /// [−2, 2]); the result says which.
+    /// Whether `a` and `b` are equal in value, with the proof it rests on:
+    ///
+    /// 1. by canonical form, where the difference's form is small enough to build and is
+    ///    zero or a number;
+    /// 2. else by the exact randomized identity test (evaluation over the field of
+    ///    integers modulo `2⁶¹ − 1` at random points, sines and cosines on the circle's
+    ///    rational parametrization): "different" is then certain, "equal" wrong with
+    ///    probability at most `2⁻⁶⁰`;
+    /// 3. else, for what the field cannot express (`exp`, `ln`, fractional powers), by
+    ///    floating-point evaluation at seeded random points (parameters in [0.5, 2], other
+    ///    symbols in [−2, 2]): evidence, not a proof.
     pub fn equivalent(&mut self, a: Id, b: Id) -> Equivalence {
-        let d = self.sub(a, b);
-        let d = self.canonical(d);
-        if self.is_zero(d) {
+        let diff = self.sub(a, b);
+        let (d, bounded) = if self.dag_size(&[diff]) <= CANONICAL_MAX_NODES {
+            let outer = self.set_budget(Some(CANONICAL_BUDGET));
+            let d = self.canonical(diff);
+            let bounded = self.over_budget();
+            self.restore_budget(outer);
+            (d, bounded)
+        } else {
+            (diff, true)
+        };
+        if !bounded && self.is_zero(d) {
             return Equivalence { equal: true, method: Method::Canonical };
         }
-        if self.as_num(d).is_some() {
+        if !bounded && self.as_num(d).is_some() {
             return Equivalence { equal: false, method: Method::Canonical };
+        }
+        let target = if bounded { diff } else { d };
+        if let Ok(t) = self.is_zero_exact(target, 0x005e_ed0f_e0a1) {
+            return Equivalence {
+                equal: t.zero,
+                method: Method::Randomized { draws: t.draws, error_log2: t.error_log2 },
+            };
         }
         let syms = self.free_symbols(d);
         let mut rng = SplitMix(0x005e_ed0f_e0a1);

@@ -20,6 +20,7 @@
 
 use std::collections::HashMap;
 
+use crate::exprs::FxBuild;
 use crate::{Exprs, Func, Id, Node, Rational};
 
 /// Integer multiples `j·g` up to this are written as polynomials in `cos g`, `sin g`;
@@ -32,7 +33,7 @@ pub(crate) const MAX_POWER: u32 = 16;
 /// A product of sines and cosines whose Fourier series would have more harmonics than this
 /// stays a product (of factors in form): `cos q₁ ⋯ cos q₂₀` has 2¹⁹. Above it the form is
 /// no longer unique, and equality is decided by evaluation.
-pub(crate) const MAX_HARMONICS: usize = 4096;
+pub(crate) const MAX_HARMONICS: usize = 512;
 
 /// A frequency `Σ rₖ aₖ`: atoms (the number one for a constant part) with nonzero
 /// coefficients, in the order of the terms of a sum (see `Exprs::cmp_rest`).
@@ -52,7 +53,7 @@ pub(crate) enum Wave {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Series {
     terms: Vec<(Freq, Rational, Rational)>,
-    index: HashMap<Freq, usize>,
+    index: HashMap<Freq, usize, FxBuild>,
 }
 
 impl Series {
@@ -168,14 +169,13 @@ impl Exprs {
 
     /// The argument `Σ rₖ aₖ` as an expression.
     fn freq_node(&mut self, f: &Freq) -> Id {
-        let terms: Vec<Id> = f
-            .0
-            .iter()
-            .map(|(a, r)| {
-                let c = self.num(r.clone());
-                if self.as_num(*a).is_some() { c } else { self.mul2(c, *a) }
-            })
-            .collect();
+        let terms: Vec<Id> =
+            f.0.iter()
+                .map(|(a, r)| {
+                    let c = self.num(r.clone());
+                    if self.as_num(*a).is_some() { c } else { self.mul2(c, *a) }
+                })
+                .collect();
         self.add(&terms)
     }
 
@@ -201,13 +201,15 @@ impl Exprs {
         let (f, negated) = self.normalized(f);
         let mut s = Series::default();
         if f.0.is_empty() {
-            return Series::constant(if wave == Wave::Cos { Rational::one() } else { Rational::zero() });
+            return Series::constant(if wave == Wave::Cos {
+                Rational::one()
+            } else {
+                Rational::zero()
+            });
         }
         match wave {
             Wave::Cos => s.push(f, Rational::one(), Rational::zero()),
-            Wave::Sin => {
-                s.push(f, Rational::zero(), Rational::int(if negated { -1 } else { 1 }))
-            }
+            Wave::Sin => s.push(f, Rational::zero(), Rational::int(if negated { -1 } else { 1 })),
         }
         s
     }
@@ -220,7 +222,8 @@ impl Exprs {
             for (g, gc, gs) in &b.terms {
                 if f.0.is_empty() || g.0.is_empty() {
                     // A constant times a wave.
-                    let (k, (h, hc, hs)) = if f.0.is_empty() { (fc, (g, gc, gs)) } else { (gc, (f, fc, fs)) };
+                    let (k, (h, hc, hs)) =
+                        if f.0.is_empty() { (fc, (g, gc, gs)) } else { (gc, (f, fc, fs)) };
                     out.push(h.clone(), k * hc, k * hs);
                     continue;
                 }
@@ -230,14 +233,12 @@ impl Exprs {
                 let ss = &(fs * gs) * &half;
                 let sc = &(fs * gc) * &half;
                 let cs = &(fc * gs) * &half;
-                for (h, sign) in [(self.combine(f, g, true), -1i64), (self.combine(f, g, false), 1)] {
+                for (h, sign) in [(self.combine(f, g, true), -1i64), (self.combine(f, g, false), 1)]
+                {
                     let (h, negated) = self.normalized(h);
                     // cos(h) coefficient and sin(h) coefficient for f − g (sign −1) or f + g.
-                    let (c, mut s) = if sign < 0 {
-                        (&cc + &ss, &sc - &cs)
-                    } else {
-                        (&cc - &ss, &sc + &cs)
-                    };
+                    let (c, mut s) =
+                        if sign < 0 { (&cc + &ss, &sc - &cs) } else { (&cc - &ss, &sc + &cs) };
                     if negated {
                         s = -&s;
                     }
@@ -309,7 +310,7 @@ impl Exprs {
             let s = self.wave_series(wave, a);
             for _ in 0..k {
                 // Each factor at most doubles the harmonics.
-                if 2 * series.terms.len() > MAX_HARMONICS {
+                if 2 * series.terms.len() > MAX_HARMONICS || !self.spend(series.terms.len()) {
                     return None;
                 }
                 series = self.series_product(&series, &s);

@@ -33,6 +33,7 @@ mod eval;
 mod exprs;
 mod factor;
 mod harmonic;
+mod identity;
 mod latex;
 mod node;
 mod number;
@@ -42,6 +43,7 @@ mod symbol;
 mod tape;
 mod text;
 
+pub use canon::Budget;
 pub use equiv::{Equivalence, Method};
 pub use error::SymError;
 pub use exprs::Exprs;

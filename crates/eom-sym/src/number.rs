@@ -257,7 +257,7 @@ impl std::ops::Div<&Rational> for &Rational {
     type Output = Rational;
     /// `self / rhs`; `rhs` must not be zero.
     fn div(self, rhs: &Rational) -> Rational {
-        self * &rhs.recip().expect("division by a nonzero rational")
+        Rational(Box::new(&*self.0 / &*rhs.0))
     }
 }
 

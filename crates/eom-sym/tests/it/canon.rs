@@ -129,10 +129,11 @@ fn tan_is_sin_over_cos_in_canonical_form() {
 }
 
 #[test]
-fn equivalence_falls_back_to_numbers_and_says_so() {
+fn rational_identities_past_the_canonical_form_are_proved_exactly() {
     let mut ex = paper_store();
     let (a, b) = (s(&mut ex, "a"), s(&mut ex, "b"));
-    // a/(a+b) + b/(a+b) = 1, a rational identity the canonical form does not reach.
+    // a/(a+b) + b/(a+b) = 1, a rational identity the canonical form does not reach: the
+    // randomized test over a prime field proves it (floating point was the fallback once).
     let ab = ex.add2(a, b);
     let p = ex.div(a, ab);
     let q = ex.div(b, ab);
@@ -140,10 +141,15 @@ fn equivalence_falls_back_to_numbers_and_says_so() {
     let one = ex.one();
     let v = ex.equivalent(lhs, one);
     assert!(v.equal);
-    assert!(matches!(v.method, eom_sym::Method::Numeric { points } if points > 0));
+    assert!(
+        matches!(v.method, eom_sym::Method::Randomized { error_log2, .. } if error_log2 <= -60),
+        "{:?}",
+        v.method
+    );
     let two = ex.int(2);
     let v = ex.equivalent(lhs, two);
     assert!(!v.equal);
+    assert!(matches!(v.method, eom_sym::Method::Randomized { error_log2: i32::MIN, .. }));
 }
 
 #[test]

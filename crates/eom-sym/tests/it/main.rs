@@ -2,6 +2,7 @@
 
 mod canon;
 mod diff;
+mod identity;
 mod paper;
 mod props;
 
