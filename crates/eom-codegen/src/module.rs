@@ -3,7 +3,7 @@
 use std::collections::HashMap;
 use std::fmt::Write;
 
-use eom_mech::Equations;
+use eom_mech::{Equations, Form};
 use eom_sym::{Exprs, Id, Symbol, SymbolKind};
 
 use crate::Options;
@@ -519,7 +519,11 @@ fn jacobians(
             let v = ex.add(&terms);
             // A row with factored entries is differentiated as factored: multiplying its
             // derivative out would undo the factoring.
-            columns.push(if forms.factored_rows[i] { v } else { ex.canonical(v) });
+            columns.push(if forms.factored_rows[i] || eq.form == Form::Working {
+                v
+            } else {
+                ex.canonical(v)
+            });
         }
     }
     let inputs: Vec<Symbol> = eq.system.inputs.iter().map(|u| u.symbol).collect();
@@ -527,7 +531,7 @@ fn jacobians(
     for &u in &inputs {
         for i in 0..ns {
             let d = ex.diff(eq.forcing[i], u);
-            bcols.push(ex.canonical(d));
+            bcols.push(if eq.form == Form::Working { d } else { ex.canonical(d) });
         }
     }
     // The kinematic equations' derivatives, unless they are `q̇ᵢ = uᵢ`.
@@ -536,7 +540,7 @@ fn jacobians(
         for (i, &k) in eq.state.kinematic.iter().enumerate() {
             for (j, &s) in states.iter().enumerate() {
                 let d = ex.diff(k, s);
-                let d = ex.canonical(d);
+                let d = if eq.form == Form::Working { d } else { ex.canonical(d) };
                 if !ex.is_zero(d) {
                     kinematic.push((i, j, d));
                 }
@@ -677,6 +681,10 @@ const FACTOR_ALL_ABOVE: usize = 3;
 /// summarized (`eom derive` prints it whole).
 const DOC_MAX_TERMS: usize = 16;
 
+/// Nor one whose text would have more nodes than this (a working-form expression shares
+/// nodes that its text writes out again).
+const DOC_MAX_NODES: u64 = 400;
+
 /// The expressions as emitted: large sums factored, the others as derived.
 pub(crate) struct Forms {
     mass_matrix: Vec<Vec<Id>>,
@@ -699,7 +707,19 @@ impl Forms {
             .copied()
             .filter(|&e| n > FACTOR_ALL_ABOVE || terms(ex, e) >= FACTOR_MIN_TERMS)
             .collect();
-        let factored: HashMap<Id, Id> = large.iter().copied().zip(ex.factor_many(&large)).collect();
+        let mut factored: HashMap<Id, Id> =
+            large.iter().copied().zip(ex.factor_many(&large)).collect();
+        if eq.form == Form::Working {
+            // The working form's sums are shared already; factoring helps where their terms
+            // share their state parts (a chain in absolute angles: `Σ m_b D_rs`) and is left
+            // undone where it does not make the whole DAG smaller (in relative angles it
+            // would take apart the sums the entries share).
+            let after: Vec<Id> =
+                all.iter().map(|e| factored.get(e).copied().unwrap_or(*e)).collect();
+            if operations(ex, &after) >= operations(ex, &all) {
+                factored.clear();
+            }
+        }
         let form: Vec<Id> = all.iter().map(|e| factored.get(e).copied().unwrap_or(*e)).collect();
         let mass_matrix: Vec<Vec<Id>> = form[..n * n].chunks(n).map(<[Id]>::to_vec).collect();
         let forcing = form[n * n..n * n + n].to_vec();
@@ -716,6 +736,19 @@ impl Forms {
     }
 }
 
+/// The arithmetic to evaluate expressions once, every shared node once: an operation per
+/// operand after the first of a sum or product, one per power and call.
+fn operations(ex: &Exprs, roots: &[Id]) -> usize {
+    ex.reachable(roots)
+        .into_iter()
+        .map(|id| match ex.node(id) {
+            eom_sym::Node::Add(xs) | eom_sym::Node::Mul(xs) => xs.len() - 1,
+            eom_sym::Node::Pow(..) | eom_sym::Node::Call(..) => 1,
+            _ => 0,
+        })
+        .sum()
+}
+
 /// Number of terms of a sum (1 for anything else).
 fn terms(ex: &Exprs, e: Id) -> usize {
     match ex.node(e) {
@@ -728,6 +761,9 @@ fn terms(ex: &Exprs, e: Id) -> usize {
 fn doc_text(ex: &Exprs, e: Id) -> String {
     match terms(ex, e) {
         k if k > DOC_MAX_TERMS => format!("a sum of {k} terms (`eom derive` prints it)"),
+        _ if !ex.tree_size_at_most(e, DOC_MAX_NODES) => {
+            format!("an expression of {} shared nodes (`eom derive` prints it)", ex.dag_size(&[e]))
+        }
         _ => ex.to_text(e),
     }
 }

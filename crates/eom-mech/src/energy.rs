@@ -3,14 +3,14 @@
 
 use eom_sym::{Exprs, Id};
 
-use crate::equations::BodyTerms;
-use crate::inertial::product;
+use crate::equations::{BodyTerms, Form};
 
 /// Positions, velocities and energies of each body (eq. 1, 12, 11).
 pub(crate) fn body_terms(
     ex: &mut Exprs,
     bodies: &[crate::Body],
     gravity: [Id; 2],
+    form: Form,
 ) -> Vec<BodyTerms> {
     let half = ex.num(eom_sym::Rational::frac(1, 2).expect("nonzero"));
     bodies
@@ -18,22 +18,23 @@ pub(crate) fn body_terms(
         .map(|b| {
             let vx = ex.dt(b.position[0]);
             let vy = ex.dt(b.position[1]);
-            let velocity = [ex.canonical(vx), ex.canonical(vy)];
-            // ½ m v·v + ½ Θ ω², multiplied out as products of canonical factors.
+            let velocity = [form.of(ex, vx), form.of(ex, vy)];
+            // ½ m v·v + ½ Θ ω², multiplied out as products of canonical factors (or kept as
+            // products in the working form).
             let half_m = ex.mul2(half, b.mass);
-            let half_m = ex.canonical(half_m);
+            let half_m = form.of(ex, half_m);
             let mut k = vec![
-                product(ex, &[half_m, velocity[0], velocity[0]]),
-                product(ex, &[half_m, velocity[1], velocity[1]]),
+                form.product(ex, &[half_m, velocity[0], velocity[0]]),
+                form.product(ex, &[half_m, velocity[1], velocity[1]]),
             ];
             let angular_velocity = b.angle.map(|a| {
                 let w = ex.dt(a);
-                ex.canonical(w)
+                form.of(ex, w)
             });
             if let (Some(w), Some(inertia)) = (angular_velocity, b.inertia) {
                 let half_i = ex.mul2(half, inertia);
-                let half_i = ex.canonical(half_i);
-                k.push(product(ex, &[half_i, w, w]));
+                let half_i = form.of(ex, half_i);
+                k.push(form.product(ex, &[half_i, w, w]));
             }
             let k = ex.add(&k);
             // Π = −m g·r
@@ -49,7 +50,7 @@ pub(crate) fn body_terms(
                 angle: b.angle,
                 angular_velocity,
                 kinetic_energy: k,
-                potential_energy: ex.canonical(pi),
+                potential_energy: form.of(ex, pi),
             }
         })
         .collect()

@@ -27,6 +27,41 @@ impl Method {
     }
 }
 
+/// In which form a derivation keeps its expressions.
+///
+/// The canonical form multiplies everything out, which proves equalities by comparing
+/// nodes and reads as a teacher writes, but grows with the choice of coordinates: the mass
+/// matrix of a chain in relative angles has `O(n⁵)` terms. The working form keeps the
+/// expressions as they are built (velocities as time derivatives of positions, products of
+/// sums as products), shared in the DAG, so the equations stay polynomial in size and code
+/// generation computes each shared node once; equalities are then proved by the randomized
+/// identity test ([`eom_sym::Exprs::equivalent`]).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Form {
+    /// Every expression canonical.
+    Canonical,
+    /// Expressions as built, not multiplied out.
+    Working,
+}
+
+impl Form {
+    /// `e` in this form: its canonical form, or `e` as it is.
+    pub(crate) fn of(self, ex: &mut eom_sym::Exprs, e: Id) -> Id {
+        match self {
+            Form::Canonical => ex.canonical(e),
+            Form::Working => e,
+        }
+    }
+
+    /// The product of expressions in this form.
+    pub(crate) fn product(self, ex: &mut eom_sym::Exprs, factors: &[Id]) -> Id {
+        match self {
+            Form::Canonical => ex.canonical_product(factors),
+            Form::Working => ex.mul(factors),
+        }
+    }
+}
+
 /// The equations of motion `M(q) u̇ = F(q, u, t)` of a system, over its [`State`].
 #[derive(Clone, Debug)]
 pub struct Equations {
@@ -34,6 +69,8 @@ pub struct Equations {
     pub system: System,
     /// The state: coordinates, speeds, their rates, the kinematic equations.
     pub state: State,
+    /// The form of every expression below.
+    pub form: Form,
     /// The mass matrix `M(q)`, symmetric, rows and columns in the order of the speeds.
     pub mass_matrix: Vec<Vec<Id>>,
     /// The forcing `F(q, u, t)`.

@@ -87,6 +87,10 @@ pub(crate) fn lagrange_terms(
         qd.iter().enumerate().map(|(i, &s)| (ex.sym(s), i)).collect();
     let mut has_velocity: HashMap<Id, bool> = HashMap::new();
     for (body, terms) in system.bodies.iter().zip(bodies) {
+        if ex.over_budget() {
+            // Past the bound the caller discards the terms: stop working on them.
+            break;
+        }
         let mut parts = vec![(body.mass, terms.velocity[0]), (body.mass, terms.velocity[1])];
         if let (Some(w), Some(inertia)) = (terms.angular_velocity, body.inertia) {
             parts.push((inertia, w));
@@ -297,4 +301,201 @@ fn free(
     };
     memo.insert(e, v);
     v
+}
+
+/// `M` and `F` in the working form, from the bodies' velocities and accelerations as they
+/// are built (time derivatives of the positions, never multiplied out): for each velocity
+/// component `v` of weight `w` (a mass, or an inertia for an angular velocity) and each
+/// speed `uᵣ` it holds, the partial velocity `∂v/∂uᵣ`, and
+///
+/// ```text
+/// M_rs = Σ w ∂v/∂uᵣ ∂v/∂uₛ        Fᵣ = Qᵣ − ∂Π/∂qᵣ − Σ w (v̇|_{u̇=0}) ∂v/∂uᵣ
+/// ```
+///
+/// which is eq. (9) by `d/dt ∂K/∂q̇ᵣ − ∂K/∂qᵣ = Σ w v̇ ∂v/∂q̇ᵣ` (and Kane's equations with
+/// the speeds `u = q̇`).
+///
+/// Summed body by body, `M` of a chain has `O(n³)` terms. Where the partial velocities of
+/// consecutive speeds differ, along each axis, by the same expression `eᵣ` for every body
+/// that moves with the later one (`∂v_b/∂uᵣ = ∂v_b/∂uᵣ₊₁ + eᵣ`: a joint of a chain in
+/// relative angles, whose rotation moves every body beyond it the same way), the rows are
+/// built from the next one instead: `M_rs = M_{r+1,s} + Σ eᵣ·Pₛ` with
+/// `Pₛ = Σ w ∂v/∂uₛ`, the recursion of the composite-rigid-body algorithm, found here in the
+/// expressions, so that `M` has `O(n²)` terms.
+pub(crate) fn working_equations(
+    ex: &mut Exprs,
+    system: &System,
+    bodies: &[BodyTerms],
+    potentials: &[Id],
+    generalized: &[Id],
+    state: &crate::State,
+) -> (Vec<Vec<Id>>, Vec<Id>) {
+    let n = state.n_speeds();
+    let coordinate_of: HashMap<Symbol, usize> =
+        state.coordinates.iter().enumerate().map(|(i, &s)| (s, i)).collect();
+    let zero = ex.zero();
+    let at_rest: HashMap<Id, Id> = state.speed_rates.iter().map(|&s| (ex.sym(s), zero)).collect();
+    // Per velocity component: its axis (x, y, rotation), weight, partials by speed, and
+    // weight times the acceleration at u̇ = 0.
+    let mut components: Vec<(usize, Id, Vec<Option<Id>>)> = Vec::new();
+    let mut biases: Vec<Id> = Vec::new();
+    for (body, terms) in system.bodies.iter().zip(bodies) {
+        let mut parts = vec![(0, body.mass, terms.velocity[0]), (1, body.mass, terms.velocity[1])];
+        if let (Some(w), Some(inertia)) = (terms.angular_velocity, body.inertia) {
+            parts.push((2, inertia, w));
+        }
+        for (axis, weight, velocity) in parts {
+            if ex.is_zero(velocity) {
+                continue;
+            }
+            let partial: Vec<Option<Id>> = ex
+                .gradient(velocity, &state.speeds)
+                .into_iter()
+                .map(|d| (!ex.is_zero(d)).then_some(d))
+                .collect();
+            let acceleration = ex.dt(velocity);
+            let bias = ex.subs(acceleration, &at_rest);
+            biases.push(ex.mul2(weight, bias));
+            components.push((axis, weight, partial));
+        }
+    }
+    let steps = nest_partials(ex, &mut components, n);
+    let mass_matrix = mass_matrix(ex, &components, &steps, n);
+    let mut f_terms: Vec<Vec<Id>> = vec![Vec::new(); n];
+    for ((_, _, partial), &bias) in components.iter().zip(&biases) {
+        for (r, pr) in partial.iter().enumerate() {
+            if let Some(pr) = *pr {
+                let t = ex.mul2(bias, pr);
+                f_terms[r].push(ex.neg(t));
+            }
+        }
+    }
+    for &part in potentials {
+        for s in ex.free_symbols(part) {
+            if let Some(&r) = coordinate_of.get(&s) {
+                let d = ex.diff(part, s);
+                f_terms[r].push(ex.neg(d));
+            }
+        }
+    }
+    let forcing = (0..n)
+        .map(|r| {
+            f_terms[r].push(generalized[r]);
+            ex.add(&f_terms[r])
+        })
+        .collect();
+    (mass_matrix, forcing)
+}
+
+/// Axes of the velocity components: x, y, rotation.
+const AXES: usize = 3;
+
+/// The differences `eᵣ` (per axis) of consecutive speeds' partial velocities, where one
+/// expression serves every component that moves with `uᵣ₊₁` (and each of them moves with
+/// `uᵣ`); those partials are then rewritten `∂v/∂uᵣ = ∂v/∂uᵣ₊₁ + eᵣ`, one shared sum
+/// grouped on the next, so that the partials of a chain are `O(n²)` terms, not `O(n³)`.
+fn nest_partials(
+    ex: &mut Exprs,
+    components: &mut [(usize, Id, Vec<Option<Id>>)],
+    n: usize,
+) -> Vec<Option<[Id; AXES]>> {
+    let zero = ex.zero();
+    // The differences are taken between the partials as derived (flat sums, whose common
+    // terms cancel), the nested ones are what the components keep.
+    let flat: Vec<Vec<Option<Id>>> = components.iter().map(|c| c.2.clone()).collect();
+    let mut step: Vec<Option<[Id; AXES]>> = vec![None; n];
+    for r in (0..n.saturating_sub(1)).rev() {
+        let mut e: [Option<Id>; AXES] = [None; AXES];
+        let mut ok = true;
+        for ((axis, _, _), partial) in components.iter().zip(&flat) {
+            let Some(next) = partial[r + 1] else { continue };
+            let Some(this) = partial[r] else {
+                ok = false;
+                break;
+            };
+            let d = ex.sub(this, next);
+            match e[*axis] {
+                None => e[*axis] = Some(d),
+                Some(prev) if prev == d => {}
+                Some(_) => {
+                    ok = false;
+                    break;
+                }
+            }
+        }
+        if !ok {
+            continue;
+        }
+        let e = e.map(|d| d.unwrap_or(zero));
+        for (axis, _, partial) in components.iter_mut() {
+            if let (Some(_), Some(next)) = (partial[r], partial[r + 1]) {
+                partial[r] = Some(ex.add_grouped(&[next, e[*axis]]));
+            }
+        }
+        step[r] = Some(e);
+    }
+    step
+}
+
+/// `M_rs = Σ w ∂v/∂uᵣ ∂v/∂uₛ` over the components `(axis, weight, partials)`, rows built
+/// from the next row where [`nest_partials`] found a step (see [`working_equations`]).
+fn mass_matrix(
+    ex: &mut Exprs,
+    components: &[(usize, Id, Vec<Option<Id>>)],
+    step: &[Option<[Id; AXES]>],
+    n: usize,
+) -> Vec<Vec<Id>> {
+    let zero = ex.zero();
+    // Pₛ per axis: Σ w ∂v/∂uₛ over the components of that axis.
+    let mut p = vec![[zero; AXES]; n];
+    for (s, ps) in p.iter_mut().enumerate() {
+        for (axis, slot) in ps.iter_mut().enumerate() {
+            let terms: Vec<Id> = components
+                .iter()
+                .filter(|c| c.0 == axis)
+                .filter_map(|c| c.2[s].map(|d| ex.mul2(c.1, d)))
+                .collect();
+            *slot = ex.add(&terms);
+        }
+    }
+    // Which components move with each speed.
+    let moves: Vec<Vec<bool>> =
+        (0..n).map(|s| components.iter().map(|c| c.2[s].is_some()).collect()).collect();
+    let within = |s: usize, r: usize| moves[s].iter().zip(&moves[r]).all(|(&a, &b)| !a || b);
+    let direct = |ex: &mut Exprs, r: usize, s: usize| {
+        let terms: Vec<Id> = components
+            .iter()
+            .filter_map(|(_, w, partial)| match (partial[r], partial[s]) {
+                (Some(a), Some(b)) => {
+                    let wa = ex.mul2(*w, a);
+                    Some(ex.mul2(wa, b))
+                }
+                _ => None,
+            })
+            .collect();
+        ex.add(&terms)
+    };
+    let mut m = vec![vec![zero; n]; n];
+    for r in (0..n).rev() {
+        m[r][r] = direct(ex, r, r);
+        for s in r + 1..n {
+            let value = match step[r] {
+                Some(e) if within(s, r + 1) => {
+                    let mut terms = Vec::with_capacity(e.len());
+                    for (axis, &ea) in e.iter().enumerate() {
+                        if !ex.is_zero(ea) && !ex.is_zero(p[s][axis]) {
+                            terms.push(ex.mul2(ea, p[s][axis]));
+                        }
+                    }
+                    let step = ex.add(&terms);
+                    // Kept whole: the next row's entry is shared, not added term by term.
+                    ex.add_grouped(&[m[r + 1][s], step])
+                }
+                _ => direct(ex, r, s),
+            };
+            m[r][s] = value;
+            m[s][r] = value;
+        }
+    }
+    m
 }

@@ -8,12 +8,86 @@ use eom_sym::{Exprs, Id, Symbol};
 use crate::equations::{Derivation, LagrangeTerms};
 use crate::inertial::Row;
 use crate::skeleton::Skeleton;
-use crate::{Equations, MechError, System};
+use crate::{Equations, Form, MechError, System};
 
-/// Derives the equations of motion of `system` by Lagrange's equations (9).
+/// The largest number of terms, multiplied out, that the mass matrix and forcing of the
+/// working form may have for the derivation to go on to the canonical form (see
+/// [`Form`]): the models of `models/` have at most a few hundred; a chain in relative
+/// angles passes it at 5 links, one in absolute angles at 10 (its terms grow as `n³`,
+/// relative angles' as `n⁵`).
+pub const CANONICAL_MAX_TERMS: u64 = 2_000;
+
+/// A bound on the products of terms of the canonical route (see [`eom_sym::Budget`]), in
+/// case the estimate above is far off.
+pub const CANONICAL_BUDGET: u64 = 2_000_000;
+
+/// Derives the equations of motion of `system` by Lagrange's equations (9). The
+/// equations are first built in the working form, whose size does not depend on the
+/// choice of coordinates; where their canonical form is small (at most
+/// [`CANONICAL_MAX_TERMS`] terms), the derivation is done again in canonical form, with
+/// every term of eq. (9) recorded for the report.
 pub fn lagrange(system: &System) -> Result<Equations, MechError> {
-    let mut s = Skeleton::new(system)?;
+    lagrange_in(system, None)
+}
+
+/// [`lagrange`] in the form asked for (`None`: as [`lagrange`] chooses).
+pub fn lagrange_in(system: &System, form: Option<Form>) -> Result<Equations, MechError> {
+    match form {
+        Some(Form::Working) => working(system),
+        Some(Form::Canonical) => Ok(canonical(system, None)?.expect("no bound to go past")),
+        None => {
+            let w = working(system)?;
+            let mut roots: Vec<Id> = w.mass_matrix.iter().flatten().copied().collect();
+            roots.extend(&w.forcing);
+            if w.system.exprs.expanded_size(&roots) > CANONICAL_MAX_TERMS {
+                return Ok(w);
+            }
+            Ok(canonical(system, Some(CANONICAL_BUDGET))?.unwrap_or(w))
+        }
+    }
+}
+
+/// The canonical route; `Ok(None)` when it went past `budget`.
+fn canonical(system: &System, budget: Option<u64>) -> Result<Option<Equations>, MechError> {
+    let mut s = Skeleton::new(system, Form::Canonical)?;
+    let outer = s.ex().set_budget(budget);
+    let result = canonical_equations(&mut s, system);
+    let over = s.ex().over_budget() || matches!(result, Ok(None));
+    s.ex().restore_budget(outer);
+    if over {
+        return Ok(None);
+    }
+    let (mass_matrix, forcing, generalized, energies, lagrange) =
+        result?.expect("within the bound");
+    s.finish(mass_matrix, forcing, generalized, energies, Derivation::Lagrange(lagrange)).map(Some)
+}
+
+/// The working-form route: `M` and `F` from the bodies' velocities as built.
+fn working(system: &System) -> Result<Equations, MechError> {
+    let mut s = Skeleton::new(system, Form::Working)?;
     let energies = s.energies(system)?;
+    let generalized = s.generalized_forces(&energies.loads);
+    let state = s.state.clone();
+    let (mass_matrix, forcing) = crate::inertial::working_equations(
+        s.ex(),
+        system,
+        &energies.bodies,
+        &energies.potential_parts,
+        &generalized,
+        &state,
+    );
+    s.finish(mass_matrix, forcing, generalized, energies, Derivation::Lagrange(Vec::new()))
+}
+
+type Canonical = (Vec<Vec<Id>>, Vec<Id>, Vec<Id>, crate::skeleton::Energies, Vec<LagrangeTerms>);
+
+/// `M`, `F`, `Q`, the energies and the terms of eq. (9), canonical; `None` as soon as the
+/// work goes past the bound in force.
+fn canonical_equations(s: &mut Skeleton, system: &System) -> Result<Option<Canonical>, MechError> {
+    let energies = s.energies(system)?;
+    if s.ex().over_budget() {
+        return Ok(None);
+    }
     // Generalized forces, eq. (10), summed over the loads.
     let generalized = s.generalized_forces(&energies.loads);
 
@@ -37,6 +111,9 @@ pub fn lagrange(system: &System) -> Result<Equations, MechError> {
             residuals.into_iter().map(|r| Row { accelerated: r, parts: Vec::new() }).collect();
         (terms, rows)
     };
+    if s.ex().over_budget() {
+        return Ok(None);
+    }
     let qdd = s.state.speed_rates.clone();
     let mut free_of_qdd = HashMap::new();
     let mut mass_matrix = Vec::with_capacity(rows.len());
@@ -57,7 +134,7 @@ pub fn lagrange(system: &System) -> Result<Equations, MechError> {
         mass_matrix.push(m);
         forcing.push(f);
     }
-    s.finish(mass_matrix, forcing, generalized, energies, Derivation::Lagrange(lagrange))
+    Ok(Some((mass_matrix, forcing, generalized, energies, lagrange)))
 }
 
 /// The Lagrange terms and residual of eq. (9) per coordinate as the textbook writes them:

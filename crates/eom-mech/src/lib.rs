@@ -65,12 +65,12 @@ mod virtual_work;
 
 pub use compare::{Agreement, compare};
 pub use equations::{
-    BodyTerms, BodyTorque, Derivation, Equations, LagrangeTerms, LoadClass, LoadTerms, Method,
-    PointForce,
+    BodyTerms, BodyTorque, Derivation, Equations, Form, LagrangeTerms, LoadClass, LoadTerms,
+    Method, PointForce,
 };
 pub use error::MechError;
 pub use kinematics::{CheckKind, Constraint, PointCheck, check_constraints};
-pub use lagrange::lagrange;
+pub use lagrange::{lagrange, lagrange_in};
 pub use newton::{
     Axis, BodyForce, CRAMER_MAX, ForceOrigin, FreeBody, FreeBodyEquation, FrictionCheck,
     NewtonTerms, Reaction, ReactionAxis, ReducedEquation, Substitution, newton,

@@ -7,16 +7,19 @@ use std::collections::HashMap;
 use eom_sym::{Exprs, Id, Symbol};
 
 use crate::energy::body_terms;
-use crate::equations::{BodyTerms, Derivation, LoadTerms};
+use crate::equations::{BodyTerms, Derivation, Form, LoadTerms};
 use crate::virtual_work::load_terms;
 use crate::{Equations, MechError, State, System};
 
-/// A derivation under way: the system's copy whose store grows, and its state.
+/// A derivation under way: the system's copy whose store grows, its state, and the form
+/// its expressions are kept in.
 pub(crate) struct Skeleton {
     /// The copy of the system the derivation builds in.
     pub(crate) sys: System,
     /// The state layout.
     pub(crate) state: State,
+    /// Canonical or working form.
+    pub(crate) form: Form,
 }
 
 /// The energies and virtual work of a system, shared by every method.
@@ -36,15 +39,16 @@ pub(crate) struct Energies {
 }
 
 impl Skeleton {
-    /// Starts a derivation of `system` with the coordinates' rates as speeds.
-    pub(crate) fn new(system: &System) -> Result<Skeleton, MechError> {
+    /// Starts a derivation of `system` with the coordinates' rates as speeds, its
+    /// expressions in `form`.
+    pub(crate) fn new(system: &System, form: Form) -> Result<Skeleton, MechError> {
         if system.coordinates.is_empty() {
             return Err(MechError::NoCoordinates);
         }
         let mut sys = system.clone();
         let q: Vec<Symbol> = system.coordinates.iter().map(|c| c.symbol).collect();
         let state = State::velocities(&mut sys.exprs, &q);
-        Ok(Skeleton { sys, state })
+        Ok(Skeleton { sys, state, form })
     }
 
     /// The store.
@@ -56,10 +60,10 @@ impl Skeleton {
     pub(crate) fn energies(&mut self, system: &System) -> Result<Energies, MechError> {
         let ex = &mut self.sys.exprs;
         let (q, u) = (&self.state.coordinates, &self.state.speeds);
-        let bodies = body_terms(ex, &system.bodies, system.gravity);
+        let bodies = body_terms(ex, &system.bodies, system.gravity, self.form);
         let mut loads = Vec::with_capacity(system.loads.len());
         for load in &system.loads {
-            loads.push(load_terms(ex, system, load, q, u)?);
+            loads.push(load_terms(ex, system, load, q, u, self.form)?);
         }
         // Sums of canonical expressions are canonical as they are (`add` collects like
         // terms).
@@ -85,8 +89,9 @@ impl Skeleton {
     }
 
     /// Row `i` of `M` and `Fᵢ` from a residual `Σ M_ij u̇_j − Fᵢ` linear in the rates:
-    /// `M_ij = ∂r/∂u̇_j`, `Fᵢ = −r|_{u̇=0}`, canonical.
+    /// `M_ij = ∂r/∂u̇_j`, `Fᵢ = −r|_{u̇=0}`, in the derivation's form.
     pub(crate) fn split(&mut self, residual: Id) -> (Vec<Id>, Id) {
+        let form = self.form;
         let ex = &mut self.sys.exprs;
         let zero = ex.zero();
         let rates = &self.state.speed_rates;
@@ -95,12 +100,12 @@ impl Skeleton {
             .iter()
             .map(|&a| {
                 let m = ex.diff(residual, a);
-                ex.canonical(m)
+                form.of(ex, m)
             })
             .collect();
         let rest = ex.subs(residual, &at_rest);
         let f = ex.neg(rest);
-        (row, ex.canonical(f))
+        (row, form.of(ex, f))
     }
 
     /// The equations, with `B = ∂F/∂u` where it exists, after the checks every `M` must
@@ -114,9 +119,11 @@ impl Skeleton {
         derivation: Derivation,
     ) -> Result<Equations, MechError> {
         let inputs: Vec<Symbol> = self.sys.inputs.iter().map(|u| u.symbol).collect();
-        let input_matrix = input_matrix(self.ex(), &forcing, &inputs);
+        let form = self.form;
+        let input_matrix = input_matrix(self.ex(), &forcing, &inputs, form);
         let equations = Equations {
             state: self.state,
+            form,
             mass_matrix,
             forcing,
             input_matrix,
@@ -134,15 +141,32 @@ impl Skeleton {
     }
 }
 
-/// `∂F/∂u` when `F` is affine in `u`.
-fn input_matrix(ex: &mut Exprs, forcing: &[Id], inputs: &[Symbol]) -> Option<Vec<Vec<Id>>> {
+/// `∂F/∂u` when `F` is affine in `u` (`None` otherwise): in the canonical form read off the
+/// derivatives' forms, in the working form proved by `∂²F/∂u² = 0` (exactly, by
+/// [`Exprs::equivalent`]).
+fn input_matrix(
+    ex: &mut Exprs,
+    forcing: &[Id],
+    inputs: &[Symbol],
+    form: Form,
+) -> Option<Vec<Vec<Id>>> {
+    let zero = ex.zero();
     let mut b = Vec::with_capacity(forcing.len());
     for &f in forcing {
         let mut row = Vec::with_capacity(inputs.len());
         for &u in inputs {
             let d = ex.diff(f, u);
-            let d = ex.canonical(d);
-            if inputs.iter().any(|&w| ex.contains(d, w)) {
+            let d = form.of(ex, d);
+            let affine = match form {
+                Form::Canonical => !inputs.iter().any(|&w| ex.contains(d, w)),
+                Form::Working => inputs.iter().all(|&w| {
+                    !ex.contains(d, w) || {
+                        let dd = ex.diff(d, w);
+                        ex.is_zero(dd) || ex.equivalent(dd, zero).equal
+                    }
+                }),
+            };
+            if !affine {
                 return None;
             }
             row.push(d);

@@ -5,7 +5,7 @@
 
 use eom_sym::{Exprs, Id, Symbol};
 
-use crate::equations::{BodyTorque, LoadClass, LoadTerms, PointForce};
+use crate::equations::{BodyTorque, Form, LoadClass, LoadTerms, PointForce};
 use crate::{Load, LoadKind, MechError, System};
 
 /// The virtual work of one load, as generalized forces (eq. 10).
@@ -15,6 +15,7 @@ pub(crate) fn load_terms(
     load: &Load,
     q: &[Symbol],
     qd: &[Symbol],
+    form: Form,
 ) -> Result<LoadTerms, MechError> {
     let zero = ex.zero();
     let mut terms = LoadTerms {
@@ -78,19 +79,19 @@ pub(crate) fn load_terms(
             let half = ex.num(eom_sym::Rational::frac(1, 2).expect("nonzero"));
             let e2 = ex.powi(*extension, 2);
             let v = ex.mul(&[half, *stiffness, e2]);
-            terms.potential = Some(ex.canonical(v));
+            terms.potential = Some(form.of(ex, v));
         }
         LoadKind::Damper { coefficient, rate } => {
             terms.class = LoadClass::Damper;
             let half = ex.num(eom_sym::Rational::frac(1, 2).expect("nonzero"));
             let v2 = ex.powi(*rate, 2);
             let r = ex.mul(&[half, *coefficient, v2]);
-            let r = ex.canonical(r);
+            let r = form.of(ex, r);
             terms.dissipation = Some(r);
             for (i, &v) in qd.iter().enumerate() {
                 let d = ex.diff(r, v);
                 let d = ex.neg(d);
-                terms.generalized[i] = ex.canonical(d);
+                terms.generalized[i] = form.of(ex, d);
             }
         }
         LoadKind::Generalized { coordinate, value } => {
@@ -117,7 +118,7 @@ pub(crate) fn load_terms(
             parts.push(ex.mul2(bt.torque, d));
         }
         let total = ex.add(&parts);
-        terms.generalized[i] = ex.canonical(total);
+        terms.generalized[i] = form.of(ex, total);
     }
     Ok(terms)
 }

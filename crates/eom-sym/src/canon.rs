@@ -13,6 +13,7 @@
 
 use std::collections::HashMap;
 
+use crate::exprs::FxBuild;
 use crate::harmonic::Wave;
 use crate::{Exprs, Func, Id, Node};
 
@@ -57,11 +58,13 @@ impl Budget {
 pub(crate) struct CanonCache {
     /// The bound of the current scope, if any.
     budget: Option<Budget>,
-    expand: HashMap<Id, Id>,
-    canonical: HashMap<Id, Id>,
-    trig: HashMap<(Func, Id), Id>,
+    expand: HashMap<Id, Id, FxBuild>,
+    canonical: HashMap<Id, Id, FxBuild>,
+    trig: HashMap<(Func, Id), Id, FxBuild>,
     /// Whether an argument holds a function call (then its sine and cosine stay atoms).
-    holds_call: HashMap<Id, bool>,
+    holds_call: HashMap<Id, bool, FxBuild>,
+    /// Frequencies of arguments and arguments of frequencies.
+    pub(crate) harmonic: crate::harmonic::HarmonicCache,
 }
 
 impl Exprs {
@@ -114,7 +117,7 @@ impl Exprs {
         self.canon_rec(e, Mode::Canonical)
     }
 
-    fn cache(&mut self, mode: Mode) -> &mut HashMap<Id, Id> {
+    fn cache(&mut self, mode: Mode) -> &mut HashMap<Id, Id, FxBuild> {
         match mode {
             Mode::Expand => &mut self.canon_cache.expand,
             Mode::Canonical => &mut self.canon_cache.canonical,
@@ -385,16 +388,21 @@ impl Exprs {
             self.call(f, a)
         } else {
             let wave = if f == Func::Sin { Wave::Sin } else { Wave::Cos };
-            let terms: Vec<Id> = self
-                .trig_canonical(&[(wave, a, 1)])
-                .expect("one harmonic")
-                .into_iter()
-                .map(|(c, t)| {
-                    let c = self.num(c);
-                    self.mul2(c, t)
-                })
-                .collect();
-            self.add(&terms)
+            match self.trig_canonical(&[(wave, a, 1)]) {
+                Some(terms) => {
+                    let terms: Vec<Id> = terms
+                        .into_iter()
+                        .map(|(c, t)| {
+                            let c = self.num(c);
+                            self.mul2(c, t)
+                        })
+                        .collect();
+                    self.add(&terms)
+                }
+                // A frequency whose coefficients do not fit machine fractions, or past the
+                // bound: the call stays as it is.
+                None => self.call(f, a),
+            }
         };
         if !self.over_budget() {
             self.canon_cache.trig.insert((f, a), r);

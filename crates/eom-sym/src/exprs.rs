@@ -293,6 +293,7 @@ impl Exprs {
                     let rest = &fs[1..];
                     if let [f] = rest
                         && matches!(self.node(*f), Node::Add(_))
+                        && !self.is_grouped(*f)
                     {
                         // c·(a + b) is distributed by `mul`.
                         let m1 = self.minus_one();
@@ -384,6 +385,33 @@ impl Exprs {
             0 => self.zero(),
             1 => out[0],
             _ => self.intern(Node::Add(out.into_boxed_slice())),
+        }
+    }
+
+    /// A sum of the working form: `terms` added without flattening the sums among them,
+    /// so a sum that other expressions share stays one node (`M_rs = M_{r+1,s} + e·P` keeps
+    /// `M_{r+1,s}` whole, and code generation adds to it instead of adding its terms
+    /// again). Zeros are dropped and the operands put in canonical order, so building it
+    /// twice gives one node; its value is the flattened sum's, which [`Exprs::canonical`]
+    /// reaches.
+    pub fn add_grouped(&mut self, terms: &[Id]) -> Id {
+        let mut keep: Vec<Id> = terms.iter().copied().filter(|&t| !self.is_zero(t)).collect();
+        match keep.len() {
+            0 => self.zero(),
+            1 => keep[0],
+            _ => {
+                keep.sort_by(|&a, &b| self.cmp(a, b).then(a.cmp(&b)));
+                self.intern(Node::Add(keep.into_boxed_slice()))
+            }
+        }
+    }
+
+    /// Whether a sum is a grouped sum of the working form ([`Exprs::add_grouped`]): one
+    /// with a sum among its terms (a sum built by [`Exprs::add`] never has one).
+    pub fn is_grouped(&self, e: Id) -> bool {
+        match self.node(e) {
+            Node::Add(ts) => ts.iter().any(|&t| matches!(self.node(t), Node::Add(_))),
+            _ => false,
         }
     }
 
@@ -644,8 +672,10 @@ impl Exprs {
         }
         if out.len() == 1
             && let Node::Add(ts) = self.node(out[0])
+            && !self.is_grouped(out[0])
         {
-            // c * (a + b) → c*a + c*b, so that like terms meet.
+            // c * (a + b) → c*a + c*b, so that like terms meet (not into a grouped sum of
+            // the working form, which stays whole).
             let ts = ts.clone();
             let c = self.num(coef);
             let scaled: Vec<Id> = ts.iter().map(|&t| self.mul(&[c, t])).collect();

@@ -59,6 +59,15 @@ impl Exprs {
     fn factor_with(&mut self, e: Id, param: &mut ParamMemo) -> Id {
         let Node::Add(ts) = self.node(e) else { return e };
         let terms: Vec<Id> = ts.to_vec();
+        if self.is_grouped(e) {
+            // A grouped sum of the working form: its sums stay shared, the rest is factored.
+            let (sums, rest): (Vec<Id>, Vec<Id>) =
+                terms.into_iter().partition(|&t| matches!(self.node(t), Node::Add(_)));
+            let rest = self.add(&rest);
+            let mut parts = sums;
+            parts.push(self.factor_with(rest, param));
+            return self.add_grouped(&parts);
+        }
         // 1. Group by state part, in the order the terms come.
         let mut groups: Vec<(Vec<Id>, Vec<Id>)> = Vec::new();
         let mut group_of: HashMap<Vec<Id>, usize, FxBuild> = HashMap::default();

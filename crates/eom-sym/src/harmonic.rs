@@ -17,6 +17,10 @@
 //! stays `cos²φ`, `sin φ cos φ` stays, and a model in one angle has exactly the form it had
 //! when angle sums were multiplied out. Harmonics with a multiple that is not an integer
 //! (`sin(φ/2)`) or above [`MAX_MULTIPLE`] stay `cos f`, `sin f` of their own frequency.
+//!
+//! Frequencies and the coefficients of series are small fractions of machine integers
+//! ([`Q`]); a product whose arithmetic would overflow them stays a product (of factors in
+//! form), like one with more than [`MAX_HARMONICS`] harmonics.
 
 use std::collections::HashMap;
 
@@ -32,13 +36,88 @@ pub(crate) const MAX_POWER: u32 = 16;
 
 /// A product of sines and cosines whose Fourier series would have more harmonics than this
 /// stays a product (of factors in form): `cos q₁ ⋯ cos q₂₀` has 2¹⁹. Above it the form is
-/// no longer unique, and equality is decided by evaluation.
+/// no longer unique, and equality is decided by the randomized identity test.
 pub(crate) const MAX_HARMONICS: usize = 512;
 
+/// A fraction `n/d` of machine integers, `d > 0`, in lowest terms.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub(crate) struct Q {
+    n: i64,
+    d: i64,
+}
+
+impl Q {
+    const ZERO: Q = Q { n: 0, d: 1 };
+    const ONE: Q = Q { n: 1, d: 1 };
+
+    fn new(n: i128, d: i128) -> Option<Q> {
+        let g = gcd(n.unsigned_abs(), d.unsigned_abs()).max(1) as i128;
+        let (n, d) = if d < 0 { (-n / g, -d / g) } else { (n / g, d / g) };
+        Some(Q { n: i64::try_from(n).ok()?, d: i64::try_from(d).ok()? })
+    }
+    fn from_rational(r: &Rational) -> Option<Q> {
+        Some(Q { n: r.numer().try_into().ok()?, d: r.denom().try_into().ok()? })
+    }
+    fn rational(self) -> Rational {
+        Rational::frac(self.n, self.d).expect("a positive denominator")
+    }
+    fn int(n: i64) -> Q {
+        Q { n, d: 1 }
+    }
+    fn is_zero(self) -> bool {
+        self.n == 0
+    }
+    fn is_negative(self) -> bool {
+        self.n < 0
+    }
+    fn neg(self) -> Q {
+        Q { n: -self.n, d: self.d }
+    }
+    fn add(self, o: Q) -> Option<Q> {
+        let (a, b, c, d) =
+            (i128::from(self.n), i128::from(self.d), i128::from(o.n), i128::from(o.d));
+        Q::new(a * d + c * b, b * d)
+    }
+    fn sub(self, o: Q) -> Option<Q> {
+        self.add(o.neg())
+    }
+    fn mul(self, o: Q) -> Option<Q> {
+        Q::new(i128::from(self.n) * i128::from(o.n), i128::from(self.d) * i128::from(o.d))
+    }
+    fn div(self, o: Q) -> Option<Q> {
+        Q::new(i128::from(self.n) * i128::from(o.d), i128::from(self.d) * i128::from(o.n))
+    }
+    /// The largest `g > 0` with `self/g` and `o/g` integers.
+    fn gcd(self, o: Q) -> Option<Q> {
+        let n = gcd(self.n.unsigned_abs().into(), o.n.unsigned_abs().into());
+        let d = lcm(self.d.unsigned_abs().into(), o.d.unsigned_abs().into())?;
+        Q::new(i128::try_from(n).ok()?, i128::try_from(d).ok()?)
+    }
+}
+
+fn gcd(mut a: u128, mut b: u128) -> u128 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
+}
+
+fn lcm(a: u128, b: u128) -> Option<u128> {
+    (a / gcd(a, b).max(1)).checked_mul(b)
+}
+
 /// A frequency `Σ rₖ aₖ`: atoms (the number one for a constant part) with nonzero
-/// coefficients, in the order of the terms of a sum (see `Exprs::cmp_rest`).
+/// coefficients, the constant first and then in the order of the terms of a sum (see
+/// `Exprs::cmp_rest`).
 #[derive(Clone, PartialEq, Eq, Hash, Debug)]
-pub(crate) struct Freq(pub(crate) Box<[(Id, Rational)]>);
+pub(crate) struct Freq(pub(crate) Box<[(Id, Q)]>);
+
+impl Freq {
+    /// The atoms and their coefficients as rationals.
+    pub(crate) fn terms(&self) -> impl Iterator<Item = (Id, Rational)> + '_ {
+        self.0.iter().map(|&(a, q)| (a, q.rational()))
+    }
+}
 
 /// Which function of a frequency.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
@@ -47,111 +126,132 @@ pub(crate) enum Wave {
     Sin,
 }
 
-/// A Fourier series with rational coefficients: per frequency (normalized so that its
-/// first non-constant coefficient is positive), the coefficients of `cos f` and `sin f`.
-/// The zero frequency carries the constant in its cosine coefficient.
+/// A Fourier series: per frequency (normalized so that its first non-constant
+/// coefficient is positive), the coefficients of `cos f` and `sin f`. The zero frequency
+/// carries the constant in its cosine coefficient.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct Series {
-    terms: Vec<(Freq, Rational, Rational)>,
+struct Series {
+    terms: Vec<(Freq, Q, Q)>,
     index: HashMap<Freq, usize, FxBuild>,
 }
 
 impl Series {
-    fn constant(c: Rational) -> Series {
+    fn constant(c: Q) -> Series {
         let mut s = Series::default();
-        s.push(Freq(Box::new([])), c, Rational::zero());
+        s.push(Freq(Box::new([])), c, Q::ZERO);
         s
     }
 
-    fn push(&mut self, f: Freq, c: Rational, s: Rational) {
+    fn push(&mut self, f: Freq, c: Q, s: Q) -> Option<()> {
         match self.index.get(&f) {
             Some(&k) => {
                 let t = &mut self.terms[k];
-                t.1 = &t.1 + &c;
-                t.2 = &t.2 + &s;
+                t.1 = t.1.add(c)?;
+                t.2 = t.2.add(s)?;
             }
             None => {
                 self.index.insert(f.clone(), self.terms.len());
                 self.terms.push((f, c, s));
             }
         }
+        Some(())
     }
 }
 
+/// What the canonical form keeps per trigonometric argument and direction.
+#[derive(Default, Debug, Clone)]
+pub(crate) struct HarmonicCache {
+    /// The frequency of each argument.
+    freq: HashMap<Id, Option<Freq>, FxBuild>,
+    /// The argument node of each frequency.
+    node: HashMap<Freq, Id, FxBuild>,
+}
+
 impl Exprs {
-    /// The frequency of a canonical trigonometric argument.
-    pub(crate) fn freq_of(&mut self, arg: Id) -> Freq {
+    /// The frequency of a canonical trigonometric argument (`None` when a coefficient does
+    /// not fit a machine fraction).
+    pub(crate) fn freq_of(&mut self, arg: Id) -> Option<Freq> {
+        if let Some(f) = self.canon_cache.harmonic.freq.get(&arg) {
+            return f.clone();
+        }
         let terms: Vec<Id> = match self.node(arg) {
             Node::Add(ts) => ts.to_vec(),
             _ => vec![arg],
         };
-        let mut out: Vec<(Id, Rational)> = Vec::with_capacity(terms.len());
+        let mut out: Vec<(Id, Q)> = Vec::with_capacity(terms.len());
+        let mut fits = true;
         for t in terms {
-            match self.node(t) {
-                Node::Num(r) => out.push((self.one(), r.clone())),
-                _ => {
-                    let (rest, c) = self.split_coefficient(t);
-                    out.push((rest, c));
-                }
+            let (atom, c) = match self.node(t) {
+                Node::Num(r) => (self.one(), r.clone()),
+                _ => self.split_coefficient(t),
+            };
+            match Q::from_rational(&c) {
+                Some(q) => out.push((atom, q)),
+                None => fits = false,
             }
         }
-        self.sort_freq(&mut out);
-        Freq(out.into_boxed_slice())
+        let f = fits.then(|| {
+            self.sort_freq(&mut out);
+            Freq(out.into_boxed_slice())
+        });
+        self.canon_cache.harmonic.freq.insert(arg, f.clone());
+        f
     }
 
     /// Atoms in the order of a sum's terms, the constant (the number one) first.
-    fn sort_freq(&self, atoms: &mut [(Id, Rational)]) {
-        atoms.sort_by(|a, b| match (self.as_num(a.0).is_some(), self.as_num(b.0).is_some()) {
-            (true, true) => std::cmp::Ordering::Equal,
-            (true, false) => std::cmp::Ordering::Less,
-            (false, true) => std::cmp::Ordering::Greater,
-            (false, false) => self.cmp_rest(a.0, b.0),
-        });
+    fn sort_freq(&self, atoms: &mut [(Id, Q)]) {
+        atoms.sort_by(|a, b| self.cmp_atoms(a.0, b.0));
     }
 
-    /// `f + sign·g`, in order.
-    fn combine(&self, f: &Freq, g: &Freq, negate: bool) -> Freq {
-        let mut out: Vec<(Id, Rational)> = Vec::with_capacity(f.0.len() + g.0.len());
+    fn cmp_atoms(&self, a: Id, b: Id) -> std::cmp::Ordering {
+        use std::cmp::Ordering;
+        if a == b {
+            return Ordering::Equal;
+        }
+        match (self.as_num(a).is_some(), self.as_num(b).is_some()) {
+            (true, true) => Ordering::Equal,
+            (true, false) => Ordering::Less,
+            (false, true) => Ordering::Greater,
+            (false, false) => self.cmp_rest(a, b),
+        }
+    }
+
+    /// `f ± g`, in order; `None` on overflow.
+    fn combine(&self, f: &Freq, g: &Freq, negate: bool) -> Option<Freq> {
+        use std::cmp::Ordering;
+        let mut out: Vec<(Id, Q)> = Vec::with_capacity(f.0.len() + g.0.len());
         let (mut i, mut j) = (0, 0);
-        let key = |ex: &Exprs, a: Id| (ex.as_num(a).is_none(), a);
         while i < f.0.len() || j < g.0.len() {
             let take = if i == f.0.len() {
-                std::cmp::Ordering::Greater
+                Ordering::Greater
             } else if j == g.0.len() {
-                std::cmp::Ordering::Less
+                Ordering::Less
             } else {
-                let (a, b) = (f.0[i].0, g.0[j].0);
-                if a == b {
-                    std::cmp::Ordering::Equal
-                } else {
-                    match (key(self, a).0, key(self, b).0) {
-                        (false, true) => std::cmp::Ordering::Less,
-                        (true, false) => std::cmp::Ordering::Greater,
-                        _ => self.cmp_rest(a, b),
-                    }
-                }
+                self.cmp_atoms(f.0[i].0, g.0[j].0)
             };
             match take {
-                std::cmp::Ordering::Less => {
-                    out.push(f.0[i].clone());
+                Ordering::Less => {
+                    out.push(f.0[i]);
                     i += 1;
                 }
-                std::cmp::Ordering::Greater => {
-                    let (a, r) = &g.0[j];
-                    out.push((*a, if negate { -r } else { r.clone() }));
+                Ordering::Greater => {
+                    let (a, r) = g.0[j];
+                    out.push((a, if negate { r.neg() } else { r }));
                     j += 1;
                 }
-                std::cmp::Ordering::Equal => {
-                    let r = if negate { &f.0[i].1 - &g.0[j].1 } else { &f.0[i].1 + &g.0[j].1 };
+                Ordering::Equal => {
+                    let (a, r) = f.0[i];
+                    let s = g.0[j].1;
+                    let r = if negate { r.sub(s)? } else { r.add(s)? };
                     if !r.is_zero() {
-                        out.push((f.0[i].0, r));
+                        out.push((a, r));
                     }
                     i += 1;
                     j += 1;
                 }
             }
         }
-        Freq(out.into_boxed_slice())
+        Some(Freq(out.into_boxed_slice()))
     }
 
     /// `f` with its first non-constant coefficient positive, and whether it was negated
@@ -160,63 +260,64 @@ impl Exprs {
         let lead = f.0.iter().find(|(a, _)| self.as_num(*a).is_none()).or(f.0.first());
         match lead {
             Some((_, r)) if r.is_negative() => {
-                let neg: Vec<(Id, Rational)> = f.0.iter().map(|(a, r)| (*a, -r)).collect();
+                let neg: Vec<(Id, Q)> = f.0.iter().map(|&(a, r)| (a, r.neg())).collect();
                 (Freq(neg.into_boxed_slice()), true)
             }
             _ => (f, false),
         }
     }
 
-    /// The argument `Σ rₖ aₖ` as an expression.
+    /// The argument `Σ rₖ aₖ` as an expression (memoized).
     fn freq_node(&mut self, f: &Freq) -> Id {
+        if let Some(&id) = self.canon_cache.harmonic.node.get(f) {
+            return id;
+        }
         let terms: Vec<Id> =
             f.0.iter()
-                .map(|(a, r)| {
-                    let c = self.num(r.clone());
-                    if self.as_num(*a).is_some() { c } else { self.mul2(c, *a) }
+                .map(|&(a, r)| {
+                    let c = self.num(r.rational());
+                    if self.as_num(a).is_some() { c } else { self.mul2(c, a) }
                 })
                 .collect();
-        self.add(&terms)
+        let id = self.add(&terms);
+        self.canon_cache.harmonic.node.insert(f.clone(), id);
+        id
     }
 
     /// The direction and multiple of a normalized frequency: `f = j·g` with `g`'s
     /// coefficients coprime integers (the first non-constant positive) and `j > 0`.
-    fn ray(&self, f: &Freq) -> (Freq, Rational) {
-        let mut j: Option<Rational> = None;
-        for (_, r) in f.0.iter() {
-            let r = r.abs();
+    fn ray(&self, f: &Freq) -> Option<(Freq, Q)> {
+        let mut j: Option<Q> = None;
+        for &(_, r) in f.0.iter() {
+            let r = if r.is_negative() { r.neg() } else { r };
             j = Some(match j {
                 None => r,
-                Some(g) => g.gcd(&r),
+                Some(g) => g.gcd(r)?,
             });
         }
-        let j = j.unwrap_or_else(Rational::one);
-        let g: Vec<(Id, Rational)> = f.0.iter().map(|(a, r)| (*a, r / &j)).collect();
-        (Freq(g.into_boxed_slice()), j)
+        let j = j.unwrap_or(Q::ONE);
+        let g: Option<Vec<(Id, Q)>> = f.0.iter().map(|&(a, r)| Some((a, r.div(j)?))).collect();
+        Some((Freq(g?.into_boxed_slice()), j))
     }
 
     /// The Fourier series of `cos f` or `sin f` for a canonical argument `arg`.
-    fn wave_series(&mut self, wave: Wave, arg: Id) -> Series {
-        let f = self.freq_of(arg);
+    fn wave_series(&mut self, wave: Wave, arg: Id) -> Option<Series> {
+        let f = self.freq_of(arg)?;
         let (f, negated) = self.normalized(f);
-        let mut s = Series::default();
         if f.0.is_empty() {
-            return Series::constant(if wave == Wave::Cos {
-                Rational::one()
-            } else {
-                Rational::zero()
-            });
+            return Some(Series::constant(if wave == Wave::Cos { Q::ONE } else { Q::ZERO }));
         }
+        let mut s = Series::default();
         match wave {
-            Wave::Cos => s.push(f, Rational::one(), Rational::zero()),
-            Wave::Sin => s.push(f, Rational::zero(), Rational::int(if negated { -1 } else { 1 })),
+            Wave::Cos => s.push(f, Q::ONE, Q::ZERO)?,
+            Wave::Sin => s.push(f, Q::ZERO, Q::int(if negated { -1 } else { 1 }))?,
         }
-        s
+        Some(s)
     }
 
     /// The product of two series, by the product-to-sum rules.
-    fn series_product(&self, a: &Series, b: &Series) -> Series {
-        let half = Rational::frac(1, 2).expect("nonzero");
+    fn series_product(&self, a: &Series, b: &Series) -> Option<Series> {
+        let half = Q { n: 1, d: 2 };
         let mut out = Series::default();
         for (f, fc, fs) in &a.terms {
             for (g, gc, gs) in &b.terms {
@@ -224,35 +325,33 @@ impl Exprs {
                     // A constant times a wave.
                     let (k, (h, hc, hs)) =
                         if f.0.is_empty() { (fc, (g, gc, gs)) } else { (gc, (f, fc, fs)) };
-                    out.push(h.clone(), k * hc, k * hs);
+                    out.push(h.clone(), k.mul(*hc)?, k.mul(*hs)?)?;
                     continue;
                 }
                 // cos f cos g = ½[cos(f−g) + cos(f+g)]    sin f sin g = ½[cos(f−g) − cos(f+g)]
                 // sin f cos g = ½[sin(f+g) + sin(f−g)]    cos f sin g = ½[sin(f+g) − sin(f−g)]
-                let cc = &(fc * gc) * &half;
-                let ss = &(fs * gs) * &half;
-                let sc = &(fs * gc) * &half;
-                let cs = &(fc * gs) * &half;
-                for (h, sign) in [(self.combine(f, g, true), -1i64), (self.combine(f, g, false), 1)]
+                let cc = fc.mul(*gc)?.mul(half)?;
+                let ss = fs.mul(*gs)?.mul(half)?;
+                let sc = fs.mul(*gc)?.mul(half)?;
+                let cs = fc.mul(*gs)?.mul(half)?;
+                for (h, difference) in
+                    [(self.combine(f, g, true)?, true), (self.combine(f, g, false)?, false)]
                 {
                     let (h, negated) = self.normalized(h);
-                    // cos(h) coefficient and sin(h) coefficient for f − g (sign −1) or f + g.
-                    let (c, mut s) =
-                        if sign < 0 { (&cc + &ss, &sc - &cs) } else { (&cc - &ss, &sc + &cs) };
-                    if negated {
-                        s = -&s;
-                    }
-                    if h.0.is_empty() {
-                        out.push(h, c, Rational::zero());
+                    let (c, s) = if difference {
+                        (cc.add(ss)?, sc.sub(cs)?)
                     } else {
-                        out.push(h, c, s);
-                    }
+                        (cc.sub(ss)?, sc.add(cs)?)
+                    };
+                    let s = if negated { s.neg() } else { s };
+                    let s = if h.0.is_empty() { Q::ZERO } else { s };
+                    out.push(h, c, s)?;
                 }
             }
         }
         out.terms.retain(|t| !(t.1.is_zero() && t.2.is_zero()));
         out.index = out.terms.iter().enumerate().map(|(k, t)| (t.0.clone(), k)).collect();
-        out
+        Some(out)
     }
 
     /// Whether a factor of a canonical monomial is a sine or cosine to a positive integer
@@ -279,9 +378,9 @@ impl Exprs {
             [(_, a, k)] if !self.chebyshev(*a) => *k == 1,
             _ => {
                 let first = factors[0].1;
-                factors.iter().all(|&(w, a, k)| a == first && (w == Wave::Cos || k == 1))
+                factors.len() <= 2
+                    && factors.iter().all(|&(w, a, k)| a == first && (w == Wave::Cos || k == 1))
                     && self.chebyshev(first)
-                    && factors.len() <= 2
             }
         }
     }
@@ -289,46 +388,42 @@ impl Exprs {
     /// Whether `arg` is a direction `g` of the canonical form (the `g` of `cos g`): its
     /// frequency is its own direction, normalized.
     fn chebyshev(&mut self, arg: Id) -> bool {
-        let f = self.freq_of(arg);
+        let Some(f) = self.freq_of(arg) else { return false };
         let (f, negated) = self.normalized(f);
-        if negated {
-            return false;
-        }
-        let (_, j) = self.ray(&f);
-        j.is_one()
+        !negated && self.ray(&f).is_some_and(|(_, j)| j == Q::ONE)
     }
 
     /// The canonical form of a product of sines and cosines to positive powers: a sum of
     /// `(coefficient, monomial in cos g and sin g or a whole harmonic)`; `None` when the
-    /// product has more than [`MAX_HARMONICS`] harmonics.
+    /// product has more than [`MAX_HARMONICS`] harmonics or its numbers overflow.
     pub(crate) fn trig_canonical(
         &mut self,
         factors: &[(Wave, Id, u32)],
     ) -> Option<Vec<(Rational, Id)>> {
-        let mut series = Series::constant(Rational::one());
+        let mut series = Series::constant(Q::ONE);
         for &(wave, a, k) in factors {
-            let s = self.wave_series(wave, a);
+            let s = self.wave_series(wave, a)?;
             for _ in 0..k {
                 // Each factor at most doubles the harmonics.
                 if 2 * series.terms.len() > MAX_HARMONICS || !self.spend(series.terms.len()) {
                     return None;
                 }
-                series = self.series_product(&series, &s);
+                series = self.series_product(&series, &s)?;
             }
         }
-        Some(self.series_form(&series))
+        self.series_form(&series)
     }
 
     /// A series written in the canonical form (see the module's docs).
-    fn series_form(&mut self, series: &Series) -> Vec<(Rational, Id)> {
+    fn series_form(&mut self, series: &Series) -> Option<Vec<(Rational, Id)>> {
         let mut out: Vec<(Rational, Id)> = Vec::new();
         for (f, c, s) in &series.terms {
             if f.0.is_empty() {
-                out.push((c.clone(), self.one()));
+                out.push((c.rational(), self.one()));
                 continue;
             }
-            let (g, j) = self.ray(f);
-            let multiple = j.to_i64().filter(|&j| (1..=MAX_MULTIPLE).contains(&j));
+            let (g, j) = self.ray(f)?;
+            let multiple = (j.d == 1 && (1..=MAX_MULTIPLE).contains(&j.n)).then_some(j.n);
             match multiple {
                 Some(j) => {
                     let arg = self.freq_node(&g);
@@ -338,7 +433,7 @@ impl Exprs {
                         for (k, t) in chebyshev_t(j).into_iter().enumerate() {
                             if t != 0 {
                                 let m = self.powi(cg, k as i64);
-                                out.push((c * &Rational::int(t), m));
+                                out.push((c.mul(Q::int(t))?.rational(), m));
                             }
                         }
                     }
@@ -347,7 +442,7 @@ impl Exprs {
                             if u != 0 {
                                 let ck = self.powi(cg, k as i64);
                                 let m = self.mul2(sg, ck);
-                                out.push((s * &Rational::int(u), m));
+                                out.push((s.mul(Q::int(u))?.rational(), m));
                             }
                         }
                     }
@@ -355,15 +450,15 @@ impl Exprs {
                 None => {
                     let arg = self.freq_node(f);
                     if !c.is_zero() {
-                        out.push((c.clone(), self.cos(arg)));
+                        out.push((c.rational(), self.cos(arg)));
                     }
                     if !s.is_zero() {
-                        out.push((s.clone(), self.sin(arg)));
+                        out.push((s.rational(), self.sin(arg)));
                     }
                 }
             }
         }
-        out
+        Some(out)
     }
 }
 
@@ -411,7 +506,7 @@ fn chebyshev_u(j: i64) -> Vec<i64> {
 
 #[cfg(test)]
 mod tests {
-    use super::{chebyshev_t, chebyshev_u};
+    use super::{Q, chebyshev_t, chebyshev_u};
 
     #[test]
     fn chebyshev_polynomials() {
@@ -421,5 +516,14 @@ mod tests {
         assert_eq!(chebyshev_u(2), [-1, 0, 4]);
         // The largest multiple written out fits an i64.
         assert!(chebyshev_t(super::MAX_MULTIPLE).iter().all(|c| c.abs() < 1 << 62));
+    }
+
+    #[test]
+    fn small_fractions() {
+        let (a, b) = (Q::new(1, 2).unwrap(), Q::new(-2, 6).unwrap());
+        assert_eq!(b, Q { n: -1, d: 3 });
+        assert_eq!(a.add(b), Q::new(1, 6));
+        assert_eq!(a.gcd(Q::new(3, 4).unwrap()), Q::new(1, 4));
+        assert_eq!(Q::int(i64::MAX).add(Q::int(1)), None);
     }
 }

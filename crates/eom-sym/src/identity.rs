@@ -207,9 +207,10 @@ impl Exprs {
                     // w^k has numerator and denominator degree 2|k| in t.
                     let arg = self.canonical(a);
                     let mut k = 0u64;
-                    for (atom, r) in self.freq_of(arg).0.iter() {
-                        let d = angles.iter().find(|p| p.0 == *atom).map_or(1, |p| p.1);
-                        k = k.saturating_add(scaled(r, d).ok_or(Declined::Degree)?.unsigned_abs());
+                    let fr = self.freq_of(arg).ok_or(Declined::Degree)?;
+                    for (atom, r) in fr.terms() {
+                        let d = angles.iter().find(|p| p.0 == atom).map_or(1, |p| p.1);
+                        k = k.saturating_add(scaled(&r, d).ok_or(Declined::Degree)?.unsigned_abs());
                     }
                     let w = sat(k.saturating_mul(2));
                     if f == Func::Tan { (sat(2 * w), sat(2 * w)) } else { (w, w) }
@@ -228,11 +229,12 @@ impl Exprs {
         for &id in order {
             if let Node::Call(Func::Sin | Func::Cos | Func::Tan, a) = *self.node(id) {
                 let arg = self.canonical(a);
-                for (atom, r) in self.freq_of(arg).0.iter() {
+                let f = self.freq_of(arg).ok_or(Declined::Degree)?;
+                for (atom, r) in f.terms() {
                     let q = u64::try_from(r.denom()).map_err(|_| Declined::Degree)?;
-                    match dens.iter_mut().find(|(x, _)| x == atom) {
+                    match dens.iter_mut().find(|(x, _)| *x == atom) {
                         Some((_, d)) => *d = lcm(*d, q).ok_or(Declined::Degree)?,
-                        None => dens.push((*atom, q)),
+                        None => dens.push((atom, q)),
                     }
                 }
             }
@@ -283,11 +285,12 @@ impl Exprs {
                 Node::Call(f @ (Func::Sin | Func::Cos | Func::Tan), a) => {
                     let arg = self.canonical(a);
                     let mut z = Cp::ONE;
-                    for (atom, r) in self.freq_of(arg).0.iter() {
+                    let fr = self.freq_of(arg).ok_or(Declined::Degree)?;
+                    for (atom, r) in fr.terms() {
                         let &(_, d, w) =
-                            points.iter().find(|p| p.0 == *atom).expect("every angle has a point");
+                            points.iter().find(|p| p.0 == atom).expect("every angle has a point");
                         // r·atom = (r·d)·(atom/d), r·d an integer.
-                        z = z.mul(w.pow(scaled(r, d).ok_or(Declined::Degree)?));
+                        z = z.mul(w.pow(scaled(&r, d).ok_or(Declined::Degree)?));
                     }
                     match f {
                         Func::Cos => z.re,

@@ -103,14 +103,6 @@ impl Rational {
     pub fn recip(&self) -> Option<Rational> {
         (!self.is_zero()).then(|| Rational(Box::new(self.0.recip())))
     }
-    /// The greatest common divisor of two rationals' absolute values: the largest `g` with
-    /// `self/g` and `other/g` both integers (`gcd(numerators) / lcm(denominators)`).
-    pub(crate) fn gcd(&self, other: &Rational) -> Rational {
-        use num_integer::Integer;
-        let n = self.0.numer().gcd(other.0.numer());
-        let d = self.0.denom().lcm(other.0.denom());
-        Rational(Box::new(BigRational::new(n, d)))
-    }
     /// The floor of `self` as an integer rational.
     pub fn floor(&self) -> Rational {
         Rational(Box::new(self.0.floor()))
@@ -250,14 +242,6 @@ impl std::ops::Mul<&Rational> for &Rational {
             }
         }
         Rational(Box::new(&*self.0 * &*rhs.0))
-    }
-}
-
-impl std::ops::Div<&Rational> for &Rational {
-    type Output = Rational;
-    /// `self / rhs`; `rhs` must not be zero.
-    fn div(self, rhs: &Rational) -> Rational {
-        Rational(Box::new(&*self.0 / &*rhs.0))
     }
 }
 

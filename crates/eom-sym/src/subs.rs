@@ -2,17 +2,23 @@
 
 use std::collections::HashMap;
 
+use crate::exprs::FxBuild;
 use crate::{Exprs, Id, Node, Symbol};
 
 impl Exprs {
     /// Simultaneous substitution: every occurrence of a key of `map` (any subexpression,
     /// usually a symbol) is replaced by its value; replacements are not substituted again.
     pub fn subs(&mut self, e: Id, map: &HashMap<Id, Id>) -> Id {
-        let mut memo: HashMap<Id, Id> = HashMap::new();
+        let mut memo: HashMap<Id, Id, FxBuild> = HashMap::default();
         self.subs_rec(e, map, &mut memo)
     }
 
-    fn subs_rec(&mut self, e: Id, map: &HashMap<Id, Id>, memo: &mut HashMap<Id, Id>) -> Id {
+    fn subs_rec(
+        &mut self,
+        e: Id,
+        map: &HashMap<Id, Id>,
+        memo: &mut HashMap<Id, Id, FxBuild>,
+    ) -> Id {
         if let Some(&r) = map.get(&e) {
             return r;
         }
@@ -43,13 +49,33 @@ impl Exprs {
         r
     }
 
+    /// Whether [`Exprs::tree_size`] of `e` is at most `limit`, walking at most about
+    /// `limit` nodes (a tree larger than the limit is recognized without walking its DAG).
+    pub fn tree_size_at_most(&self, e: Id, limit: u64) -> bool {
+        let mut stack = vec![e];
+        let mut count = 0u64;
+        while let Some(id) = stack.pop() {
+            count += 1;
+            if count > limit {
+                return false;
+            }
+            match self.node(id) {
+                Node::Num(_) | Node::Sym(_) => {}
+                Node::Add(xs) | Node::Mul(xs) => stack.extend(xs.iter().copied()),
+                Node::Pow(b, k) => stack.extend([*b, *k]),
+                Node::Call(_, a) => stack.push(*a),
+            }
+        }
+        true
+    }
+
     /// The number of nodes of `e` written out as a tree (saturating at `u64::MAX`): what
     /// printing it as text costs, where [`Exprs::dag_size`] is what the store holds. The
     /// two differ by the sharing: a time derivative of a product of symbolic powers can
     /// double the tree with each `dot` while the store grows by a few nodes.
     pub fn tree_size(&self, e: Id) -> u64 {
         let order = self.reachable(&[e]);
-        let mut size: HashMap<Id, u64> = HashMap::with_capacity(order.len());
+        let mut size: HashMap<Id, u64, FxBuild> = HashMap::default();
         for id in order {
             let sum = |ids: &[Id]| ids.iter().fold(1u64, |a, c| a.saturating_add(size[c]));
             let s = match self.node(id) {
@@ -87,6 +113,30 @@ impl Exprs {
         }
         out.sort_unstable();
         out
+    }
+
+    /// How many terms the expressions would have multiplied out, at most (saturating): a
+    /// sum adds its terms', a product multiplies its factors', an integer power of a sum
+    /// raises it, every other node counts one. One walk of the DAG, so a caller can tell
+    /// whether a canonical form is worth building before building it.
+    pub fn expanded_size(&self, roots: &[Id]) -> u64 {
+        let order = self.reachable(roots);
+        let mut size: HashMap<Id, u64, FxBuild> = HashMap::default();
+        for id in order {
+            let s = match self.node(id) {
+                Node::Num(_) | Node::Sym(_) | Node::Call(..) => 1,
+                Node::Add(ts) => ts.iter().fold(0u64, |a, t| a.saturating_add(size[t])),
+                Node::Mul(fs) => fs.iter().fold(1u64, |a, f| a.saturating_mul(size[f])),
+                Node::Pow(b, e) => match self.as_num(*e).and_then(|k| k.to_i64()) {
+                    Some(k) if k > 1 => {
+                        size[b].saturating_pow(u32::try_from(k).unwrap_or(u32::MAX))
+                    }
+                    _ => 1,
+                },
+            };
+            size.insert(id, s);
+        }
+        roots.iter().fold(0u64, |a, r| a.saturating_add(size[r]))
     }
 
     /// The symbols in `e`, in declaration order.

@@ -40,7 +40,7 @@ use crate::{Equations, MechError, System};
 /// unknowns), every force load with its body (`on`), and springs and dampers only as
 /// torques between two bodies' angles; a generalized force has no free-body form.
 pub fn newton(system: &System) -> Result<Equations, MechError> {
-    let mut s = Skeleton::new(system)?;
+    let mut s = Skeleton::new(system, crate::Form::Canonical)?;
     let (checks, problems) = crate::kinematics::point_checks(s.ex(), system);
     if let Some((_, e)) = problems.into_iter().next() {
         return Err(e);
