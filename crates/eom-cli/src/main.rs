@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod animate;
 mod codegen;
 mod control_study;
 mod derive;
@@ -57,6 +58,8 @@ enum Command {
     Codegen(codegen::CodegenArgs),
     /// Simulate a model file (through the compiled tape: no Rust build needed).
     Simulate(simulate::SimulateArgs),
+    /// Animate a model file (and others beside it): animated SVG or GIF.
+    Animate(animate::AnimateArgs),
     /// Linearize a model at an equilibrium: A and B, numeric or symbolic, controllability.
     Linearize(linearize::LinearizeArgs),
     /// Design an LQR u = −K x on a model's linearization: K, closed-loop poles, residual.
@@ -139,6 +142,7 @@ fn main() -> ExitCode {
         Command::Derive(args) => derive::run(args),
         Command::Codegen(args) => codegen::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Animate(args) => animate::run(args),
         Command::Paper(args) => paper::run(args),
         Command::Linearize(args) => linearize::run(args),
         Command::Lqr(args) => lqr::run(args),

@@ -97,6 +97,7 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
         let _ = writeln!(report, "{}", compare(fig, torque, &a, &b));
     }
     bar.finish_and_clear();
+    fig5_animation(&args, &corrected, &benchmark)?;
     let _ = writeln!(
         report,
         "What it means: with the torque on the wheel alone, the rod is driven only through the\n\
@@ -113,6 +114,32 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
     let _ = writeln!(report, "\n{}", crate::control_study::study(&control)?);
     print!("{report}");
     crate::write_output(Some(&args.out_dir.join("summary.txt")), &report)
+}
+
+/// Fig. 5 as an animation: both models side by side under the same torque, from rest,
+/// written as `fig5_animation.svg` and `.gif` (the summary's text stays as it was).
+fn fig5_animation(
+    args: &PaperArgs,
+    corrected: &std::path::Path,
+    benchmark: &std::path::Path,
+) -> Result<(), Failure> {
+    let settings = Settings {
+        inputs: vec!["T=1".to_string()],
+        set: Vec::new(),
+        initial: Vec::new(),
+        t_end: args.t_end,
+        samples: 2,
+        integrator: Integrator::Dopri5,
+        rtol: 1e-10,
+        atol: 1e-12,
+        dt: None,
+    };
+    let animation = crate::animate::Animation::new(settings, 25.0, Default::default())?;
+    let panels = animation.frames(&[corrected, benchmark])?;
+    for ext in ["svg", "gif"] {
+        animation.write(&args.out_dir.join(format!("fig5_animation.{ext}")), &panels)?;
+    }
+    Ok(())
 }
 
 /// First time |φ| reaches `TILT`, by linear interpolation between samples.

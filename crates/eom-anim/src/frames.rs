@@ -1,0 +1,197 @@
+//! The scene evaluated along a trajectory: numbers per frame.
+
+use eom_sim::Solution;
+use eom_sym::{Id, Tape};
+
+use crate::AnimError;
+use crate::scene::Scene;
+use crate::shape::Shape;
+
+/// One shape at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Geometry {
+    /// A rod between two points.
+    Rod {
+        /// One end.
+        from: [f64; 2],
+        /// The other end.
+        to: [f64; 2],
+    },
+    /// A disc with a spoke at `angle`.
+    Disc {
+        /// The centre.
+        centre: [f64; 2],
+        /// The radius.
+        radius: f64,
+        /// The spoke's angle, if it turns.
+        angle: Option<f64>,
+    },
+    /// A rectangle.
+    Box {
+        /// The centre.
+        centre: [f64; 2],
+        /// Width and height.
+        size: [f64; 2],
+        /// The angle, if it turns.
+        angle: Option<f64>,
+    },
+    /// A point mass.
+    Point {
+        /// Where.
+        at: [f64; 2],
+    },
+}
+
+/// Everything drawn at one instant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// The time.
+    pub t: f64,
+    /// The scene's parts, in order.
+    pub parts: Vec<Geometry>,
+    /// Fixed pivots.
+    pub pivots: Vec<[f64; 2]>,
+    /// Pins between bodies.
+    pub pins: Vec<[f64; 2]>,
+    /// Centres of mass.
+    pub centres: Vec<[f64; 2]>,
+}
+
+/// A scene along a trajectory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frames {
+    /// The system's name.
+    pub name: String,
+    /// The system's title.
+    pub title: String,
+    /// The unit of lengths (of the first coordinate that is a length), for the scale bar.
+    pub unit: String,
+    /// The height of the ground (at the first frame: the ground is flat and still).
+    pub ground: Option<f64>,
+    /// One frame per sample of the trajectory.
+    pub frames: Vec<Frame>,
+}
+
+impl Scene {
+    /// Evaluates the scene at every sample of `solution` (states `[q, q̇]`, inputs as
+    /// recorded), with `parameters` in the system's order.
+    ///
+    /// Fails when a value is not finite, or the sizes do not match the scene.
+    pub fn frames(&self, parameters: &[f64], solution: &Solution) -> Result<Frames, AnimError> {
+        let s = &self.symbols;
+        let n = s.coordinates.len();
+        if parameters.len() != s.parameters.len() {
+            return Err(AnimError::Size {
+                what: "parameters",
+                expected: s.parameters.len(),
+                got: parameters.len(),
+            });
+        }
+        if solution.n_states() != 2 * n {
+            return Err(AnimError::Size {
+                what: "states",
+                expected: 2 * n,
+                got: solution.n_states(),
+            });
+        }
+        if solution.n_inputs() != s.inputs.len() {
+            return Err(AnimError::Size {
+                what: "inputs",
+                expected: s.inputs.len(),
+                got: solution.n_inputs(),
+            });
+        }
+        let mut outputs: Vec<Id> = Vec::new();
+        for p in &self.parts {
+            match &p.shape {
+                Shape::Rod { from, to } => outputs.extend(from.iter().chain(to)),
+                Shape::Disc { centre, radius, angle } => {
+                    outputs.extend(centre.iter().chain([radius]).chain(angle));
+                }
+                Shape::Box { centre, size, angle } => {
+                    outputs.extend(centre.iter().chain(size).chain(angle));
+                }
+                Shape::Point { at } => outputs.extend(at),
+            }
+        }
+        for p in self.pivots.iter().chain(&self.pins).chain(&self.centres) {
+            outputs.extend(p);
+        }
+        outputs.extend(self.ground);
+        let inputs: Vec<_> = s
+            .coordinates
+            .iter()
+            .chain(&s.velocities)
+            .chain(&s.parameters)
+            .chain(&s.inputs)
+            .copied()
+            .collect();
+        let tape = Tape::compile(&self.exprs, &inputs, &outputs)
+            .map_err(|e| AnimError::Kinematics(e.to_string()))?;
+        let mut scratch = tape.new_scratch();
+        let mut values = vec![0.0; outputs.len()];
+        let mut args = vec![0.0; inputs.len()];
+        let mut frames = Vec::with_capacity(solution.len());
+        let mut ground = None;
+        for (k, &t) in solution.times().iter().enumerate() {
+            args[..2 * n].copy_from_slice(solution.state(k));
+            args[2 * n..2 * n + parameters.len()].copy_from_slice(parameters);
+            args[2 * n + parameters.len()..].copy_from_slice(solution.input(k));
+            tape.eval(&args, &mut scratch, &mut values);
+            if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+                return Err(AnimError::NotFinite { what: self.exprs.to_text(outputs[i]), t });
+            }
+            let mut v = Cursor { values: &values, at: 0 };
+            let parts = self
+                .parts
+                .iter()
+                .map(|p| match &p.shape {
+                    Shape::Rod { .. } => Geometry::Rod { from: v.point(), to: v.point() },
+                    Shape::Disc { angle, .. } => Geometry::Disc {
+                        centre: v.point(),
+                        radius: v.next(),
+                        angle: angle.map(|_| v.next()),
+                    },
+                    Shape::Box { angle, .. } => Geometry::Box {
+                        centre: v.point(),
+                        size: v.point(),
+                        angle: angle.map(|_| v.next()),
+                    },
+                    Shape::Point { .. } => Geometry::Point { at: v.point() },
+                })
+                .collect();
+            let mut points = |n: usize| (0..n).map(|_| v.point()).collect::<Vec<_>>();
+            let pivots = points(self.pivots.len());
+            let pins = points(self.pins.len());
+            let centres = points(self.centres.len());
+            if k == 0 && self.ground.is_some() {
+                ground = Some(v.next());
+            }
+            frames.push(Frame { t, parts, pivots, pins, centres });
+        }
+        Ok(Frames {
+            name: self.name.clone(),
+            title: self.title.clone(),
+            unit: self.unit.clone(),
+            ground,
+            frames,
+        })
+    }
+}
+
+/// Reads the tape's outputs in the order they were listed.
+struct Cursor<'a> {
+    values: &'a [f64],
+    at: usize,
+}
+
+impl Cursor<'_> {
+    fn next(&mut self) -> f64 {
+        let v = self.values.get(self.at).copied().unwrap_or(0.0);
+        self.at += 1;
+        v
+    }
+    fn point(&mut self) -> [f64; 2] {
+        [self.next(), self.next()]
+    }
+}
