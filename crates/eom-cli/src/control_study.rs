@@ -18,6 +18,7 @@ use serde_json::json;
 
 use crate::Failure;
 use crate::linearize::{PointArgs, Prepared, num, poles_json, poles_text, prepare};
+use crate::plot::k;
 
 #[derive(Args, Debug)]
 pub struct ControlStudyArgs {
@@ -751,21 +752,7 @@ struct Curve<'a> {
 
 /// Panels x, phi and T over time, the runs overlaid; written atomically.
 fn plot(path: &Path, title: &str, runs: &[Curve], scenario: Scenario) -> Result<(), Failure> {
-    crate::plot::check_extension(path)?;
-    crate::plot::register_font();
-    let size = (900, 3 * 280 + 60);
-    let svg = path.extension().is_some_and(|e| e == "svg");
-    crate::write_atomically(path, "the plot ", |tmp| {
-        if svg {
-            let root = SVGBackend::new(tmp, size).into_drawing_area();
-            draw(&root, title, runs, scenario)
-                .and_then(|()| root.present().map_err(|e| e.to_string()))
-        } else {
-            let root = BitMapBackend::new(tmp, size).into_drawing_area();
-            draw(&root, title, runs, scenario)
-                .and_then(|()| root.present().map_err(|e| e.to_string()))
-        }
-    })
+    crate::plot::render(path, (900, 3 * 280 + 60), |root| draw(root, title, runs, scenario))
 }
 
 fn draw<DB: DrawingBackend>(
@@ -776,7 +763,7 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
-    let root = root.titled(title, ("sans-serif", 20)).map_err(err)?;
+    let root = root.titled(title, ("sans-serif", k(20))).map_err(err)?;
     let panels = root.split_evenly((3, 1));
     let reference = [scenario.x_ref()[0], 0.0, 0.0];
     for (i, (panel, label)) in panels.iter().zip(["x [m]", "phi [rad]", "T [N m]"]).enumerate() {
@@ -804,45 +791,50 @@ fn draw<DB: DrawingBackend>(
             hi += 1.0;
         }
         let pad = 0.15 * (hi - lo);
+        let y_range = (lo - pad, hi + pad);
         let mut chart = ChartBuilder::on(panel)
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))
+            .margin(k(12))
+            .x_label_area_size(k(40))
+            .y_label_area_size(k(70))
+            .build_cartesian_2d(0.0..t_end, y_range.0..y_range.1)
             .map_err(err)?;
-        chart
-            .configure_mesh()
+        let x_ticks = crate::plot::tick_formatter(0.0..t_end);
+        let y_ticks = crate::plot::tick_formatter(y_range.0..y_range.1);
+        let mut mesh = chart.configure_mesh();
+        crate::plot::mesh_style(&mut mesh);
+        mesh.x_label_formatter(&x_ticks)
+            .y_label_formatter(&y_ticks)
             .x_desc("t [s]")
             .y_desc(label)
-            .label_style(("sans-serif", 15))
-            .axis_desc_style(("sans-serif", 17))
             .draw()
             .map_err(err)?;
         chart
             .draw_series(LineSeries::new(
                 [(0.0, reference[i]), (t_end, reference[i])],
-                BLACK.mix(0.3),
+                BLACK.mix(0.3).stroke_width(k(1)),
             ))
             .map_err(err)?;
-        for (k, (label, matched, points)) in series.into_iter().enumerate() {
-            let color = crate::plot::COLORS[k % crate::plot::COLORS.len()];
+        for (n, (label, matched, points)) in series.into_iter().enumerate() {
+            let color = crate::plot::COLORS[n % crate::plot::COLORS.len()];
             // The matched loops thick, the wrong-model ones thin.
-            let width = if matched { 3 } else { 1 };
-            chart
-                .draw_series(LineSeries::new(points, color.stroke_width(width)))
-                .map_err(err)?
-                .label(label.to_string())
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(width))
-                });
+            let width = if matched { k(3) } else { k(1) };
+            crate::plot::draw_clipped(
+                &mut chart,
+                &points,
+                y_range,
+                color.stroke_width(width),
+                label,
+            )?;
         }
         if i == 0 {
             chart
                 .configure_series_labels()
                 .position(SeriesLabelPosition::LowerRight)
                 .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 14))
+                .border_style(BLACK.stroke_width(k(1)))
+                .margin(k(5))
+                .legend_area_size(k(30))
+                .label_font(("sans-serif", k(14)))
                 .draw()
                 .map_err(err)?;
         }
