@@ -16,6 +16,7 @@ mod model_cmd;
 mod paper;
 mod plot;
 mod reactions;
+mod serve;
 mod simulate;
 mod sym;
 
@@ -60,6 +61,11 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Animate a model file (and others beside it): animated SVG or GIF.
     Animate(animate::AnimateArgs),
+    /// A local web page: edit a model, see its derivation, simulation and animation.
+    Serve(serve::ServeArgs),
+    /// One job of `eom serve`, in a child process with limits (not for direct use).
+    #[command(hide = true)]
+    ServeWorker(serve::worker::WorkerArgs),
     /// Linearize a model at an equilibrium: A and B, numeric or symbolic, controllability.
     Linearize(linearize::LinearizeArgs),
     /// Design an LQR u = −K x on a model's linearization: K, closed-loop poles, residual.
@@ -143,6 +149,8 @@ fn main() -> ExitCode {
         Command::Codegen(args) => codegen::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Animate(args) => animate::run(args),
+        Command::Serve(args) => serve::run(args),
+        Command::ServeWorker(args) => serve::worker::run(args),
         Command::Paper(args) => paper::run(args),
         Command::Linearize(args) => linearize::run(args),
         Command::Lqr(args) => lqr::run(args),

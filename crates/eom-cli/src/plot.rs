@@ -76,17 +76,8 @@ pub(crate) fn render(
     draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>,
 ) -> Result<(), Failure> {
     check_extension(path)?;
-    register_font();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (k(size.0), k(size.1))).into_drawing_area();
-        draw(&root)
-            .and_then(|()| root.present().map_err(|e| e.to_string()))
-            .map_err(|e| Failure::Other(anyhow::anyhow!("cannot draw {}: {e}", path.display())))?;
-    }
-    // Shown at its own size: the header plotters writes gets the unscaled width and height.
-    let header = format!("<svg width=\"{}\" height=\"{}\"", k(size.0), k(size.1));
-    let svg = svg.replacen(&header, &format!("<svg width=\"{}\" height=\"{}\"", size.0, size.1), 1);
+    let svg = svg_text(size, draw)
+        .map_err(|e| Failure::Other(anyhow::anyhow!("cannot draw {}: {e}", path.display())))?;
     let png = path.extension().is_some_and(|e| e == "png");
     let bytes = if png {
         eom_anim::Rasterizer::new(FONT)
@@ -98,6 +89,28 @@ pub(crate) fn render(
     crate::write_atomically(path, "the plot ", |tmp| {
         std::fs::write(tmp, &bytes).map_err(|e| e.to_string())
     })
+}
+
+/// The SVG text of a figure of `size` drawn by `draw` (see [`K`]).
+pub(crate) fn svg_text(
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>,
+) -> Result<String, String> {
+    register_font();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (k(size.0), k(size.1))).into_drawing_area();
+        draw(&root).and_then(|()| root.present().map_err(|e| e.to_string()))?;
+    }
+    // Shown at its own size: the header plotters writes gets the unscaled width and height.
+    let header = format!("<svg width=\"{}\" height=\"{}\"", k(size.0), k(size.1));
+    Ok(svg.replacen(&header, &format!("<svg width=\"{}\" height=\"{}\"", size.0, size.1), 1))
+}
+
+/// The figure of [`time_histories`] as SVG text (the page of `eom serve` shows it).
+pub(crate) fn time_histories_svg(title: &str, runs: &[&Run]) -> Result<String, String> {
+    let size = (900, 300 * runs[0].coordinates.len().max(1) as u32 + 60);
+    svg_text(size, |root| draw(root, title, runs))
 }
 
 /// Tick labels of an axis over `range`: every label with the same number of decimals,
