@@ -3,7 +3,8 @@
 // change, breaks the model and sees the diagnostic at its line, switches the derivation
 // tab, and keeps a screenshot in artifacts/.
 //
-//   EOM_BIN=target/debug/eom CHROMIUM=/usr/bin/chromium node --test   (from tests/browser)
+//   cd tests/browser && npm ci && npm test
+//   (EOM_BIN, default ../../target/debug/eom, and CHROMIUM, default /usr/bin/chromium)
 
 import { after, before, test } from "node:test";
 import assert from "node:assert/strict";
@@ -15,7 +16,8 @@ import { chromium } from "playwright-core";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, "../..");
-const eom = path.resolve(root, process.env.EOM_BIN || "target/debug/eom");
+// EOM_BIN relative to the working directory, as a shell would read it.
+const eom = process.env.EOM_BIN ? path.resolve(process.env.EOM_BIN) : path.join(root, "target/debug/eom");
 const executablePath = process.env.CHROMIUM || "/usr/bin/chromium";
 const artifacts = path.join(here, "artifacts");
 
@@ -40,6 +42,7 @@ function startServer() {
       }
     });
     server.stderr.on("data", (chunk) => process.stderr.write(chunk));
+    server.on("error", (e) => reject(new Error(`cannot start ${eom}: ${e.message}`)));
     server.on("exit", (code) => reject(new Error(`eom serve exited with ${code}`)));
   });
 }

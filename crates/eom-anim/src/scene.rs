@@ -27,7 +27,8 @@ pub struct Scene {
     pub pins: Vec<[Id; 2]>,
     /// The bodies' centres of mass.
     pub centres: Vec<[Id; 2]>,
-    /// The unit of lengths: that of the first coordinate whose unit is a length, or empty.
+    /// The unit of lengths: that of the first coordinate, or else parameter, whose unit is
+    /// a length; empty when there is none.
     pub unit: String,
     /// The symbols a frame is evaluated at: coordinates, velocities, parameters, inputs.
     pub(crate) symbols: Symbols,
@@ -111,6 +112,7 @@ impl Scene {
             unit: system
                 .coordinates
                 .iter()
+                .chain(system.parameters.iter().map(|p| &p.quantity))
                 .map(|c| c.unit.trim())
                 .find(|u| matches!(*u, "m" | "mm" | "cm" | "km" | "ft" | "in"))
                 .unwrap_or("")

@@ -110,6 +110,10 @@ impl Layout {
                 }
             }
         }
+        if !(lo[0].is_finite() && lo[1].is_finite() && hi[0].is_finite() && hi[1].is_finite()) {
+            // Nothing to draw: a unit square around the origin.
+            (lo, hi) = ([-0.5; 2], [0.5; 2]);
+        }
         let mut extent = [hi[0] - lo[0], hi[1] - lo[1]];
         let big = extent[0].max(extent[1]).max(1e-3);
         for i in 0..2 {

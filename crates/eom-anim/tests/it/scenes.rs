@@ -75,6 +75,8 @@ fn a_double_pendulum_is_two_links_on_a_fixed_pivot() {
     );
     assert!(scene.ground.is_none());
     assert_eq!((scene.pivots.len(), scene.pins.len()), (1, 1));
+    // The coordinates are angles: the unit of lengths comes from the parameters.
+    assert_eq!(scene.unit, "m");
 }
 
 /// A wheel without a contact: rolling is seen in its kinematics, ω ρ = −ẋ.
