@@ -142,6 +142,22 @@ test("an error in the model file shows its diagnostic at its line", async () => 
   assert.equal(await page.$$eval("#gutter div.error", (ds) => ds.length), 0);
 });
 
+test("changing a load changes the equations: the motor's reaction on the rod", async () => {
+  const good = await page.inputValue("#text");
+  const before = await page.textContent("#panel-lagrange");
+  const n = await count("derivations");
+  // The torque on the wheel alone becomes a motor whose stator sits on the rod (b = 1).
+  await page.fill("#text", good.replace('torque = "T"\n', 'torque = "T"\nreaction = "rod"\n'));
+  await page.waitForFunction((k) => Number(document.body.dataset.derivations || 0) > k, n);
+  const after = await page.textContent("#panel-lagrange");
+  assert.notEqual(after, before);
+  assert.match(after, /acts on the rod, which holds the stator/);
+  const m = await count("derivations");
+  await page.fill("#text", good);
+  await page.waitForFunction((k) => Number(document.body.dataset.derivations || 0) > k, m);
+  assert.equal(await page.textContent("#panel-lagrange"), before);
+});
+
 test("switching the derivation tab shows Newton–Euler", async () => {
   assert.equal(await page.isVisible("#panel-lagrange"), true);
   await page.click("#tab-newton");

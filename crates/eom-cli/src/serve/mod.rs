@@ -166,17 +166,8 @@ fn handle(state: &State, mut request: tiny_http::Request) {
 }
 
 fn answer(state: &State, request: &mut tiny_http::Request) -> Answer {
-    // Only this server's own address: a page elsewhere cannot reach it by a name that
-    // resolves here (DNS rebinding).
     let host = header(request, "Host").unwrap_or_default();
-    let allowed = [
-        format!("127.0.0.1:{}", state.port),
-        format!("localhost:{}", state.port),
-        format!("[::1]:{}", state.port),
-        format!("{}:{}", state.bind, state.port),
-        format!("[{}]:{}", state.bind, state.port),
-    ];
-    if !allowed.contains(&host) {
+    if !host_allowed(&host, state.port, state.bind) {
         return Answer::error(403, "this server answers only to its own address");
     }
     let path = request.url().split('?').next().unwrap_or("/").to_string();
@@ -197,6 +188,24 @@ fn answer(state: &State, request: &mut tiny_http::Request) -> Answer {
         (tiny_http::Method::Post, "/api/simulate") => job(state, request, "simulate"),
         _ => Answer::error(405, "only GET of the page and POST of /api/derive, /api/simulate"),
     }
+}
+
+/// Whether a request's `Host` names this server: its own address, so that a page elsewhere
+/// cannot reach it by a name that resolves here (DNS rebinding). Listening on every
+/// address, any IP literal is this server (rebinding needs a name).
+fn host_allowed(host: &str, port: u16, bind: IpAddr) -> bool {
+    let allowed = [
+        format!("127.0.0.1:{port}"),
+        format!("localhost:{port}"),
+        format!("[::1]:{port}"),
+        format!("{bind}:{port}"),
+        format!("[{bind}]:{port}"),
+    ];
+    let literal = || {
+        let name = host.rsplit_once(':').map_or(host, |(h, _)| h);
+        name.trim_start_matches('[').trim_end_matches(']').parse::<IpAddr>().is_ok()
+    };
+    allowed.iter().any(|a| a == host) || (bind.is_unspecified() && literal())
 }
 
 /// Reads a JSON request for `kind`, checks its bounds and runs it in a worker.
@@ -348,5 +357,25 @@ fn what(request: &Value) -> &'static str {
     match request["job"].as_str() {
         Some("derive") => "derivation",
         _ => "simulation",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::host_allowed;
+
+    #[test]
+    fn only_this_servers_own_address_is_answered() {
+        let lo = "127.0.0.1".parse().unwrap();
+        assert!(host_allowed("127.0.0.1:8421", 8421, lo));
+        assert!(host_allowed("localhost:8421", 8421, lo));
+        assert!(!host_allowed("localhost:9999", 8421, lo));
+        assert!(!host_allowed("evil.example:8421", 8421, lo));
+        assert!(!host_allowed("192.0.2.7:8421", 8421, lo));
+        assert!(!host_allowed("", 8421, lo));
+        let any = "0.0.0.0".parse().unwrap();
+        assert!(host_allowed("192.0.2.7:8421", 8421, any));
+        assert!(host_allowed("[2001:db8::1]:8421", 8421, any));
+        assert!(!host_allowed("evil.example:8421", 8421, any));
     }
 }
