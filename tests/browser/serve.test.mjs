@@ -114,6 +114,22 @@ test("changing a parameter changes the plot", async () => {
   assert.notEqual(await page.$eval("#plot svg", (el) => el.innerHTML), after);
 });
 
+test("the benchmark model beside it: both in the plot and in the animation", async () => {
+  const n = await count("simulations");
+  await page.selectOption("#compare", { label: "wheel_rod_motor.toml" });
+  await page.waitForFunction((k) => Number(document.body.dataset.simulations || 0) > k, n);
+  assert.match(await page.textContent("#plot svg"), /wheel_rod_motor/);
+  assert.equal(
+    await page.getAttribute("#animation", "alt"),
+    "Animation of the simulated motion: wheel_rod and wheel_rod_motor",
+  );
+  await page.screenshot({ path: path.join(artifacts, "serve-compare.png") });
+  const m = await count("simulations");
+  await page.selectOption("#compare", { label: "nothing" });
+  await page.waitForFunction((k) => Number(document.body.dataset.simulations || 0) > k, m);
+  assert.doesNotMatch(await page.textContent("#plot svg"), /wheel_rod_motor/);
+});
+
 test("an error in the model file shows its diagnostic at its line", async () => {
   const good = await page.inputValue("#text");
   const line = good.split("\n").findIndex((l) => l === 'mass = "m_r"') + 1;

@@ -427,13 +427,21 @@ fn panel(wr: &mut Writer, layout: &Layout, k: usize, p: &Frames) {
             num(LABEL + layout.area[1])
         );
     }
+    // The title shortened to the panel's width (about 7.7 px a character at 14 px).
+    let room = ((layout.area[0] - 24.0) / 7.7) as usize;
+    let title: String = if p.name.chars().count() + 2 + p.title.chars().count() <= room {
+        p.title.clone()
+    } else {
+        let keep = room.saturating_sub(p.name.chars().count() + 3);
+        p.title.chars().take(keep).collect::<String>() + "…"
+    };
     let _ = writeln!(
         wr.out,
         "<text x=\"{}\" y=\"{}\" font-size=\"14\"><tspan font-weight=\"bold\">{}</tspan>: {}</text>",
         num(label[0] + 12.0),
         num(label[1] + 17.0),
         escape(&p.name),
-        escape(&p.title)
+        escape(&title)
     );
     // The ground: a line and hatching below it, across the panel.
     if let Some(g) = p.ground {

@@ -80,7 +80,26 @@ fn http(port: u16, method: &str, path: &str, headers: &[(&str, &str)], body: &[u
     let split = raw.windows(4).position(|w| w == b"\r\n\r\n").expect("a reply");
     let head = String::from_utf8_lossy(&raw[..split]).into_owned();
     let status = head.split(' ').nth(1).and_then(|s| s.parse().ok()).unwrap();
-    Reply { status, head, body: raw[split + 4..].to_vec() }
+    let mut body = raw[split + 4..].to_vec();
+    if head.to_ascii_lowercase().contains("transfer-encoding: chunked") {
+        body = unchunk(&body);
+    }
+    Reply { status, head, body }
+}
+
+/// The body of a chunked reply: `size in hex CRLF data CRLF …`, ending with size 0.
+fn unchunk(mut raw: &[u8]) -> Vec<u8> {
+    let mut out = Vec::new();
+    loop {
+        let end = raw.windows(2).position(|w| w == b"\r\n").expect("a chunk size");
+        let size =
+            usize::from_str_radix(std::str::from_utf8(&raw[..end]).unwrap().trim(), 16).unwrap();
+        if size == 0 {
+            return out;
+        }
+        out.extend_from_slice(&raw[end + 2..end + 2 + size]);
+        raw = &raw[end + 2 + size + 2..];
+    }
 }
 
 fn post(port: u16, path: &str, v: &Value, client: &str) -> Reply {
@@ -184,6 +203,26 @@ fn simulate_gives_the_plot_and_the_animation_and_bounds_the_time() {
     assert!(a["plot"].as_str().unwrap().starts_with("<svg width=\"900\""));
     assert!(a["animation"].as_str().unwrap().contains("<animate id=\"clock\""));
     assert!(a["final"]["phi"].as_f64().unwrap() < -0.1, "{}", a["final"]);
+    // The benchmark model beside it, under the same torque: both in the plot and the
+    // animation; a value the other model lacks is left out for it, not an error.
+    let both = json!({
+        "name": "wheel_rod.toml", "text": text, "inputs": {"T": 1.0}, "t_end": 1.0,
+        "compare": {"name": "wheel_rod_motor.toml", "text": model("wheel_rod_motor.toml")},
+    });
+    let b = post(s.port, "/api/simulate", &both, "a").json();
+    assert_eq!(b["ok"], true, "{b}");
+    assert!(b["plot"].as_str().unwrap().contains("wheel_rod_motor"));
+    let animation = b["animation"].as_str().unwrap();
+    assert!(animation.contains("<tspan font-weight=\"bold\">wheel_rod_motor</tspan>"));
+    let cart = json!({
+        "name": "wheel_rod.toml", "text": text, "parameters": {"m_r": 3.0}, "t_end": 0.5,
+        "compare": {"name": "cart_pole.toml", "text": model("cart_pole.toml")},
+    });
+    assert_eq!(post(s.port, "/api/simulate", &cart, "a").json()["ok"], true);
+    let broken =
+        json!({"name": "w.toml", "text": text, "compare": {"name": "x.toml", "text": "name = 1"}});
+    let e = post(s.port, "/api/simulate", &broken, "a").json();
+    assert!(e["error"].as_str().unwrap().starts_with("the compared model: the model has"), "{e}");
     let long = json!({"name": "wheel_rod.toml", "text": text, "t_end": 100.0});
     let e = post(s.port, "/api/simulate", &long, "a").json();
     assert_eq!(e["error"], "the simulated time 100 s is outside (0, 30] s");

@@ -88,3 +88,17 @@ fn a_still_frame_rasterizes_with_the_bundled_font() {
     assert!(dark > 50, "{dark} dark pixels in the stamp's rows");
     assert!(raster.png(&svg, 2.0).unwrap().starts_with(b"\x89PNG"));
 }
+
+#[test]
+fn titles_are_shortened_to_their_panel() {
+    // A double pendulum is taller than wide: the panels stand side by side, 200 px each.
+    let a = frames("double_pendulum", &[0.5, 0.0, 0.0, 0.0], &[], 0.2, 3);
+    let o = svg::Options { width: 400, ..Default::default() };
+    let two = svg::animated(&[a.clone(), a.clone()], &o).unwrap();
+    assert!(
+        two.contains("<tspan font-weight=\"bold\">double_pendulum</tspan>: Doub…</text>"),
+        "{two}"
+    );
+    let one = svg::animated(&[a], &svg::Options::default()).unwrap();
+    assert!(one.contains(": Double pendulum of two uniform rods</text>"));
+}

@@ -256,6 +256,11 @@ function buildControls(answer) {
 
 function request() {
   const r = { name: state.name, text: text.value, parameters: {}, inputs: {}, initial: {}, t_end: 2 };
+  const other = $("compare").value;
+  if (other !== "") {
+    const m = state.models[Number(other)];
+    r.compare = { name: m.name, text: m.text };
+  }
   for (const [k, v] of Object.entries(state.controls)) {
     const [group, name] = k.split(":");
     if (group === "time") r.t_end = v;
@@ -281,6 +286,7 @@ const simulate = serial(async () => {
   if (animationUrl) URL.revokeObjectURL(animationUrl);
   animationUrl = URL.createObjectURL(new Blob([answer.animation], { type: "image/svg+xml" }));
   $("animation").src = animationUrl;
+  $("animation").alt = `Animation of the simulated motion: ${answer.models.join(" and ")}`;
   $("run-section").classList.remove("stale");
   status(`simulated in ${answer.elapsed_ms} ms`);
   document.body.dataset.simulations = String(Number(document.body.dataset.simulations || 0) + 1);
@@ -338,6 +344,9 @@ async function start() {
   const select = $("model");
   answer.models.forEach((m, i) => select.add(new Option(m.name, String(i))));
   select.addEventListener("change", () => openModel(Number(select.value)));
+  const compare = $("compare");
+  answer.models.forEach((m, i) => compare.add(new Option(m.name, String(i))));
+  compare.addEventListener("change", () => simulate(null));
   openModel(0);
 }
 

@@ -243,6 +243,9 @@ fn job(state: &State, request: &mut tiny_http::Request, kind: &str) -> Answer {
             ),
         );
     }
+    if v["compare"]["text"].as_str().is_some_and(|t| t.len() > MAX_MODEL) {
+        return Answer::error(413, &format!("the compared model is more than {MAX_MODEL} bytes"));
+    }
     let client = header(request, "X-Eom-Client")
         .filter(|c| !c.is_empty() && c.len() <= 64)
         .unwrap_or_else(|| request.remote_addr().map_or("?".into(), |a| a.ip().to_string()));

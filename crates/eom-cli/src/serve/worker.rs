@@ -185,34 +185,83 @@ fn simulate(request: &Value) -> Value {
 }
 
 fn try_simulate(request: &Value) -> Result<Value, Value> {
-    let system = load(request)?;
     let t_end = request["t_end"].as_f64().unwrap_or(2.0);
     if !(t_end > 0.0 && t_end <= MAX_T_END) {
         return Err(failure(format!("the simulated time {t_end} s is outside (0, {MAX_T_END}] s")));
     }
+    let (main, frames) = simulate_one(request, request, true, t_end)?;
+    let mut runs = vec![main];
+    let mut panels = vec![frames];
+    // Another model beside it, with the same values where it has the same names: the
+    // paper's two torque models under the same torque.
+    if request["compare"].is_object() {
+        let (run, frames) =
+            simulate_one(&request["compare"], request, false, t_end).map_err(|e| {
+                failure(format!("the compared model: {}", e["error"].as_str().unwrap_or("failed")))
+            })?;
+        runs.push(run);
+        panels.push(frames);
+    }
+    let options = eom_anim::svg::Options { width: 640, ..Default::default() };
+    let animation =
+        eom_anim::svg::animated(&panels, &options).map_err(|e| failure(e.to_string()))?;
+    let main = &runs[0];
+    let title = format!("{} ({})", main.name, crate::simulate::describe_inputs(main));
+    let refs: Vec<&Run> = runs.iter().collect();
+    let plot = crate::plot::time_histories_svg(&title, &refs).map_err(failure)?;
+    let last: serde_json::Map<String, Value> = main
+        .solution
+        .state_names()
+        .iter()
+        .zip(main.solution.final_state())
+        .map(|(n, v)| (n.clone(), json!(v)))
+        .collect();
+    let models: Vec<&str> = runs.iter().map(|r| r.name.as_str()).collect();
+    Ok(json!({ "ok": true, "models": models, "plot": plot, "animation": animation, "final": last }))
+}
+
+/// Simulates the model of `model` (its `text` and `name`) with the values of `values`:
+/// every name must exist when `strict`, otherwise the ones the model lacks are left out.
+fn simulate_one(
+    model: &Value,
+    values: &Value,
+    strict: bool,
+    t_end: f64,
+) -> Result<(Run, eom_anim::Frames), Value> {
+    let system = load(model)?;
     let eq = eom_mech::lagrange(&system).map_err(|e| failure(e.to_string()))?;
-    let mut model = TapeModel::new(&eq).map_err(|e| failure(e.to_string()))?;
+    let mut tape = TapeModel::new(&eq).map_err(|e| failure(e.to_string()))?;
     let sys = &eq.system;
-    let names = |q: &mut dyn Iterator<Item = &String>| q.cloned().collect::<Vec<String>>();
-    let parameter_names = names(&mut sys.parameters.iter().map(|p| &p.quantity.name));
+    let given = |key: &str, known: &[String]| -> Result<Vec<(String, f64)>, Value> {
+        if strict {
+            return self::values(values, key, known);
+        }
+        let mut only = values.clone();
+        if let Some(map) = only[key].as_object_mut() {
+            map.retain(|name, _| known.contains(name));
+        }
+        self::values(&only, key, known)
+    };
+    let parameter_names: Vec<String> =
+        sys.parameters.iter().map(|p| p.quantity.name.clone()).collect();
     let mut parameters: Vec<(String, f64)> =
         sys.parameters.iter().map(|p| (p.quantity.name.clone(), p.value)).collect();
-    for (name, v) in values(request, "parameters", &parameter_names)? {
-        model.set_parameter(&name, v).map_err(|e| failure(e.to_string()))?;
+    for (name, v) in given("parameters", &parameter_names)? {
+        tape.set_parameter(&name, v).map_err(|e| failure(e.to_string()))?;
         if let Some(slot) = parameters.iter_mut().find(|p| p.0 == name) {
             slot.1 = v;
         }
     }
-    let input_names = names(&mut sys.inputs.iter().map(|u| &u.name));
+    let input_names: Vec<String> = sys.inputs.iter().map(|u| u.name.clone()).collect();
     let mut inputs: Vec<(String, f64)> = input_names.iter().map(|n| (n.clone(), 0.0)).collect();
-    for (name, v) in values(request, "inputs", &input_names)? {
+    for (name, v) in given("inputs", &input_names)? {
         if let Some(slot) = inputs.iter_mut().find(|p| p.0 == name) {
             slot.1 = v;
         }
     }
-    let state_names = eom_sim::Dynamics::state_names(&model);
+    let state_names = eom_sim::Dynamics::state_names(&tape);
     let mut x0 = vec![0.0; state_names.len()];
-    for (name, v) in values(request, "initial", &state_names)? {
+    for (name, v) in given("initial", &state_names)? {
         if let Some(k) = state_names.iter().position(|n| *n == name) {
             x0[k] = v;
         }
@@ -224,29 +273,19 @@ fn try_simulate(request: &Value) -> Result<Value, Value> {
         .with_rtol(1e-9)
         .with_atol(1e-12)
         .with_sample_times(times)
-        .solve(&model, &u, 0.0, t_end, &x0)
+        .solve(&tape, &u, 0.0, t_end, &x0)
         .map_err(|e| failure(format!("the simulation failed: {e}")))?;
     let scene = eom_anim::Scene::defaults(&system).map_err(|e| failure(e.to_string()))?;
-    let values: Vec<f64> = parameters.iter().map(|p| p.1).collect();
-    let frames = scene.frames(&values, &solution).map_err(|e| failure(e.to_string()))?;
-    let options = eom_anim::svg::Options { width: 640, ..Default::default() };
-    let animation =
-        eom_anim::svg::animated(&[frames], &options).map_err(|e| failure(e.to_string()))?;
+    let numbers: Vec<f64> = parameters.iter().map(|p| p.1).collect();
+    let frames = scene.frames(&numbers, &solution).map_err(|e| failure(e.to_string()))?;
     let run = Run {
         name: sys.name.clone(),
         coordinates: sys.coordinates.iter().map(|c| (c.name.clone(), c.unit.clone())).collect(),
         parameters,
         inputs,
         solution,
-        model,
+        model: tape,
         extra: Vec::new(),
     };
-    let title = format!("{} ({})", run.name, crate::simulate::describe_inputs(&run));
-    let plot = crate::plot::time_histories_svg(&title, &[&run]).map_err(failure)?;
-    let last: serde_json::Map<String, Value> = state_names
-        .iter()
-        .zip(run.solution.final_state())
-        .map(|(n, v)| (n.clone(), json!(v)))
-        .collect();
-    Ok(json!({ "ok": true, "plot": plot, "animation": animation, "final": last }))
+    Ok((run, frames))
 }
