@@ -54,7 +54,14 @@ fn random_chain(base: Base, links: &[Link], units: &[f64]) -> eom_mech::System {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    // A fixed seed: the same chains on every run (`PROPTEST_RNG_SEED` explores others).
+    #![proptest_config(ProptestConfig {
+        cases: 48,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(
+            std::env::var("PROPTEST_RNG_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(1),
+        ),
+        ..ProptestConfig::default()
+    })]
 
     /// Newton–Euler from free bodies (the pins and the contact cut, reactions eliminated)
     /// gives Lagrange's `M` and `F`, entry by entry, by canonical form.

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod animate;
 mod codegen;
 mod control_study;
 mod derive;
@@ -15,6 +16,7 @@ mod output;
 mod paper;
 mod plot;
 mod reactions;
+mod serve;
 mod simulate;
 mod sym;
 
@@ -57,6 +59,13 @@ enum Command {
     Codegen(codegen::CodegenArgs),
     /// Simulate a model file (through the compiled tape: no Rust build needed).
     Simulate(simulate::SimulateArgs),
+    /// Animate a model file (and others beside it): animated SVG or GIF.
+    Animate(animate::AnimateArgs),
+    /// A local web page: edit a model, see its derivation, simulation and animation.
+    Serve(serve::ServeArgs),
+    /// One job of `eom serve`, in a child process with limits (not for direct use).
+    #[command(hide = true)]
+    ServeWorker(serve::worker::WorkerArgs),
     /// Linearize a model at an equilibrium: A and B, numeric or symbolic, controllability.
     Linearize(linearize::LinearizeArgs),
     /// Design an LQR u = −K x on a model's linearization: K, closed-loop poles, residual.
@@ -109,6 +118,9 @@ fn main() -> ExitCode {
         Command::Derive(args) => derive::run(args),
         Command::Codegen(args) => codegen::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Animate(args) => animate::run(args),
+        Command::Serve(args) => serve::run(args),
+        Command::ServeWorker(args) => serve::worker::run(args),
         Command::Paper(args) => paper::run(args),
         Command::Linearize(args) => linearize::run(args),
         Command::Lqr(args) => lqr::run(args),

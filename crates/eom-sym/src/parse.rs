@@ -999,6 +999,7 @@ mod tests {
         #![proptest_config(ProptestConfig {
             cases: 512,
             failure_persistence: None,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(1),
             ..ProptestConfig::default()
         })]
 

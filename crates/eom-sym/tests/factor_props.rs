@@ -165,9 +165,17 @@ fn point() -> impl Strategy<Value = Point> {
 }
 
 /// 128 cases per property, or `PROPTEST_CASES` when set (for a longer hunt).
+/// Property tests run with a fixed seed, so a CI run is reproducible and a failure names
+/// its input; `PROPTEST_RNG_SEED=<n>` (proptest's own variable) explores other seeds.
 fn config() -> ProptestConfig {
     let cases = std::env::var("PROPTEST_CASES").ok().and_then(|n| n.parse().ok()).unwrap_or(128);
-    ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() }
+    let seed = std::env::var("PROPTEST_RNG_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
+    ProptestConfig {
+        cases,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
+        ..ProptestConfig::default()
+    }
 }
 
 /// A store with the symbols declared. `scrambled` declares them in another order and

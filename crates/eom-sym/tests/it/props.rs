@@ -243,9 +243,17 @@ fn assignment(syms: [Symbol; 4], p: &Point) -> Vec<(Symbol, f64)> {
 }
 
 /// 128 cases per property, or `PROPTEST_CASES` when set (for a longer hunt).
+/// Property tests run with a fixed seed, so a CI run is reproducible and a failure names
+/// its input; `PROPTEST_RNG_SEED=<n>` (proptest's own variable) explores other seeds.
 fn config() -> ProptestConfig {
     let cases = std::env::var("PROPTEST_CASES").ok().and_then(|n| n.parse().ok()).unwrap_or(128);
-    ProptestConfig { cases, failure_persistence: None, ..ProptestConfig::default() }
+    let seed = std::env::var("PROPTEST_RNG_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
+    ProptestConfig {
+        cases,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
+        ..ProptestConfig::default()
+    }
 }
 
 /// Whether `a` and `b` agree to `rel` relative to their size (absolute below 1).
