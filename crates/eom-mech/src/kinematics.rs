@@ -4,7 +4,7 @@
 use eom_sym::{Exprs, Id};
 
 use crate::system::ContactKind;
-use crate::{Body, LoadKind, MechError, System};
+use crate::{Body, Form, LoadKind, MechError, System};
 
 /// What a kinematic problem is about, so that a caller (the model loader) can point at it.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -62,8 +62,8 @@ pub struct PointCheck {
     pub body_velocities: Vec<(String, [Id; 2])>,
 }
 
-/// The velocity of the material point of `body` at `p`: `v + ω × (p − r)`, canonical.
-pub(crate) fn material_velocity(ex: &mut Exprs, body: &Body, p: [Id; 2]) -> [Id; 2] {
+/// The velocity of the material point of `body` at `p`: `v + ω × (p − r)`, in `form`.
+pub(crate) fn material_velocity(ex: &mut Exprs, body: &Body, p: [Id; 2], form: Form) -> [Id; 2] {
     let vx = ex.dt(body.position[0]);
     let vy = ex.dt(body.position[1]);
     let v = match body.angle {
@@ -77,14 +77,14 @@ pub(crate) fn material_velocity(ex: &mut Exprs, body: &Body, p: [Id; 2]) -> [Id;
             [ex.sub(vx, wdy), ex.add2(vy, wdx)]
         }
     };
-    [ex.canonical(v[0]), ex.canonical(v[1])]
+    [form.of(ex, v[0]), form.of(ex, v[1])]
 }
 
-/// `d/dt` of a point, canonical.
-pub(crate) fn point_velocity(ex: &mut Exprs, p: [Id; 2]) -> [Id; 2] {
+/// `d/dt` of a point, in `form`.
+pub(crate) fn point_velocity(ex: &mut Exprs, p: [Id; 2], form: Form) -> [Id; 2] {
     let vx = ex.dt(p[0]);
     let vy = ex.dt(p[1]);
-    [ex.canonical(vx), ex.canonical(vy)]
+    [form.of(ex, vx), form.of(ex, vy)]
 }
 
 /// Whether `a = b` in value: by canonical form, or else numerically.
@@ -92,9 +92,21 @@ pub(crate) fn same(ex: &mut Exprs, a: Id, b: Id) -> bool {
     a == b || ex.equivalent(a, b).equal
 }
 
-fn vector_text(ex: &Exprs, v: [Id; 2]) -> String {
-    format!("{}, {}", ex.to_text(v[0]), ex.to_text(v[1]))
+/// A vector for a message: in canonical form where that is small to build, else as it is.
+fn vector_text(ex: &mut Exprs, v: [Id; 2]) -> String {
+    let mut text = |e: Id| {
+        let outer = ex.set_budget(Some(MESSAGE_BUDGET));
+        let c = ex.canonical(e);
+        let over = ex.over_budget();
+        ex.restore_budget(outer);
+        ex.to_text(if over { e } else { c })
+    };
+    let (x, y) = (text(v[0]), text(v[1]));
+    format!("{x}, {y}")
 }
+
+/// Products of terms a message's canonical form may take (see [`eom_sym::Budget`]).
+const MESSAGE_BUDGET: u64 = 20_000;
 
 /// The kinematic checks of joints, contacts and forces, with every problem found (empty:
 /// the joints and contacts agree with the kinematics). Works on a copy of the store.
@@ -106,18 +118,20 @@ fn vector_text(ex: &Exprs, v: [Id; 2]) -> String {
 /// - a force's point must move with the body it acts on.
 pub fn check_constraints(system: &System) -> Vec<(Constraint, MechError)> {
     let mut ex = system.exprs.clone();
-    point_checks(&mut ex, system).1
+    point_checks(&mut ex, system, Form::Working).1
 }
 
-/// The checks of [`check_constraints`] with their kinematics, in `ex`.
+/// The checks of [`check_constraints`] with their kinematics, in `ex`, the velocities in
+/// `form` (the verdicts do not depend on it: equality is proved whichever form).
 pub(crate) fn point_checks(
     ex: &mut Exprs,
     system: &System,
+    form: Form,
 ) -> (Vec<PointCheck>, Vec<(Constraint, MechError)>) {
     let mut checks = Vec::new();
     let mut problems = Vec::new();
     for (k, joint) in system.joints.iter().enumerate() {
-        let (check, errors) = joint_check(ex, system, joint);
+        let (check, errors) = joint_check(ex, system, joint, form);
         checks.push(check);
         problems.extend(errors.into_iter().map(|e| (Constraint::Joint(k), e)));
     }
@@ -129,7 +143,7 @@ pub(crate) fn point_checks(
                 continue;
             }
         };
-        let (check, problem) = contact_check(ex, contact, body);
+        let (check, problem) = contact_check(ex, contact, body, form);
         checks.push(check);
         problems.extend(problem.map(|e| (Constraint::Contact(k), e)));
     }
@@ -142,8 +156,8 @@ pub(crate) fn point_checks(
                 continue;
             }
         };
-        let vp = point_velocity(ex, *point);
-        let vb = material_velocity(ex, body, *point);
+        let vp = point_velocity(ex, *point, form);
+        let vb = material_velocity(ex, body, *point, form);
         checks.push(PointCheck {
             of: load.name.clone(),
             kind: CheckKind::Force,
@@ -171,9 +185,10 @@ fn joint_check(
     ex: &mut Exprs,
     system: &System,
     joint: &crate::Joint,
+    form: Form,
 ) -> (PointCheck, Vec<MechError>) {
     let zero = ex.zero();
-    let vp = point_velocity(ex, joint.point);
+    let vp = point_velocity(ex, joint.point, form);
     let mut check = PointCheck {
         of: joint.name.clone(),
         kind: CheckKind::Joint,
@@ -187,7 +202,7 @@ fn joint_check(
         let (label, vb) = match slot {
             None => ("the ground".to_string(), [zero, zero]),
             Some(name) => match system.body(name) {
-                Ok(b) => (format!("body `{name}`"), material_velocity(ex, b, joint.point)),
+                Ok(b) => (format!("body `{name}`"), material_velocity(ex, b, joint.point, form)),
                 Err(e) => {
                     errors.push(e);
                     continue;
@@ -216,10 +231,11 @@ fn contact_check(
     ex: &mut Exprs,
     contact: &crate::Contact,
     body: &Body,
+    form: Form,
 ) -> (PointCheck, Option<MechError>) {
     let zero = ex.zero();
-    let vp = point_velocity(ex, contact.point);
-    let vb = material_velocity(ex, body, contact.point);
+    let vp = point_velocity(ex, contact.point, form);
+    let vb = material_velocity(ex, body, contact.point, form);
     let kind = match contact.kind {
         ContactKind::Rolling => CheckKind::RollingContact,
         ContactKind::Sliding => CheckKind::SlidingContact,
