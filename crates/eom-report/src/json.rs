@@ -5,6 +5,7 @@ use serde_json::{Map, Value, json};
 
 /// The schema is documented in `models/README.md`.
 pub fn json(eq: &Equations) -> Value {
+    let eq = &crate::display::displayed(eq);
     let sys = &eq.system;
     let ex = &sys.exprs;
     let s = |id| Value::String(ex.to_text(id));
@@ -31,6 +32,10 @@ pub fn json(eq: &Equations) -> Value {
         "dissipation": s(eq.dissipation),
         "generalized_forces": eq.generalized_forces.iter().map(|&q| s(q)).collect::<Vec<_>>(),
     });
+    if eq.form == eom_mech::Form::Working {
+        // Equations too large for the canonical form say so (see `display`).
+        out["form"] = Value::String("working".into());
+    }
     if let Some(nt) = eq.newton_terms() {
         let mut reactions = Map::new();
         for r in eq.reactions() {

@@ -8,6 +8,7 @@
 //! functions put the two derivations side by side with the verdict of comparing them.
 #![warn(missing_docs)]
 
+mod display;
 mod doc;
 mod json;
 mod newton;
@@ -19,6 +20,7 @@ pub use json::{json, json_both};
 use eom_mech::{Agreement, Equations, Method};
 
 fn document(eq: &Equations) -> doc::Document {
+    let eq = &display::displayed(eq);
     match eq.method() {
         Method::Lagrange => steps::lagrange_document(eq),
         Method::Newton => newton::newton_document(eq),
@@ -28,6 +30,7 @@ fn document(eq: &Equations) -> doc::Document {
 /// `M`, `F`, `B`, `K`, `Π`, `R` and `Q`, one equation per line; by Newton–Euler also the
 /// reactions and what rolling needs of friction.
 pub fn text(eq: &Equations) -> String {
+    let eq = &display::displayed(eq);
     let mut out = text::text(eq);
     if eq.method() == Method::Newton {
         // After the title line: how the equations were derived.
@@ -56,15 +59,18 @@ pub fn verdict(a: &Agreement) -> String {
 
 /// Both derivations and the verdict, as text.
 pub fn text_both(l: &Equations, n: &Equations, a: &Agreement) -> String {
+    let (l, n) = (&display::displayed(l), &display::displayed(n));
     format!("{}\n{}\n# {}\n", text(l), text(n), verdict(a))
 }
 
 /// Both derivations and the verdict, as one Markdown document.
 pub fn markdown_both(l: &Equations, n: &Equations, a: &Agreement) -> String {
+    let (l, n) = (&display::displayed(l), &display::displayed(n));
     newton::both_document(l, n, a).to_markdown()
 }
 
 /// Both derivations and the verdict, as one LaTeX document.
 pub fn latex_both(l: &Equations, n: &Equations, a: &Agreement) -> String {
+    let (l, n) = (&display::displayed(l), &display::displayed(n));
     newton::both_document(l, n, a).to_latex()
 }

@@ -164,7 +164,11 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     }
 
     d.heading("Lagrange's equations");
-    d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9), term by term:".to_string());
+    if eq.form == eom_mech::Form::Working {
+        d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9). These equations are too large for the canonical form, so their terms are not written out one by one: $M$ and $F$ follow from the bodies' velocities and accelerations, $\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} = \\sum_b m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial \\dot q_i} + \\Theta_b\\, \\ddot\\theta_b \\frac{\\partial \\dot\\theta_b}{\\partial \\dot q_i}$, kept as they are built (the working form).".to_string());
+    } else {
+        d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9), term by term:".to_string());
+    }
     for (i, t) in eq.lagrange_terms().unwrap_or_default().iter().enumerate() {
         d.para(format!("For ${}$:", q[i]));
         let mut lines = vec![

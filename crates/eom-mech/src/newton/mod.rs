@@ -41,7 +41,8 @@ use crate::{Equations, MechError, System};
 /// torques between two bodies' angles; a generalized force has no free-body form.
 pub fn newton(system: &System) -> Result<Equations, MechError> {
     let mut s = Skeleton::new(system, crate::Form::Canonical)?;
-    let (checks, problems) = crate::kinematics::point_checks(s.ex(), system, crate::Form::Canonical);
+    let (checks, problems) =
+        crate::kinematics::point_checks(s.ex(), system, crate::Form::Canonical);
     if let Some((_, e)) = problems.into_iter().next() {
         return Err(e);
     }
