@@ -184,6 +184,20 @@ pub enum MechError {
         /// The coordinate.
         coordinate: String,
     },
+    /// A derivation would need canonical forms beyond the bound on their work.
+    #[error(
+        "{method} needs canonical forms beyond the bound of {budget} products of terms for this model ({what}); {hint}"
+    )]
+    TooLarge {
+        /// The method, in words.
+        method: String,
+        /// What grew too large.
+        what: String,
+        /// The bound.
+        budget: u64,
+        /// What to do instead.
+        hint: String,
+    },
     /// An expression could not be evaluated (a missing value or a division by zero).
     #[error("{0}")]
     Eval(#[from] eom_sym::SymError),

@@ -44,6 +44,9 @@ pub(crate) fn eliminate(
     let mut substitutions = Vec::with_capacity(k);
     let zero = ex.zero();
     for _ in 0..k {
+        if ex.over_budget() {
+            return Err(super::too_large());
+        }
         let mut best: Option<((u8, usize, usize, usize), Id)> = None;
         for (r, row) in rows.iter().enumerate() {
             let Some(row) = *row else { continue };

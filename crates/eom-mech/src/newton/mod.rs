@@ -41,6 +41,43 @@ use crate::{Equations, MechError, System};
 /// torques between two bodies' angles; a generalized force has no free-body form.
 pub fn newton(system: &System) -> Result<Equations, MechError> {
     let mut s = Skeleton::new(system, crate::Form::Canonical)?;
+    let outer = s.ex().set_budget(Some(CANONICAL_BUDGET));
+    let result = derive(&mut s, system);
+    let over = s.ex().over_budget();
+    s.ex().restore_budget(outer);
+    if over {
+        return Err(too_large());
+    }
+    let (record, projected, energies) = result?;
+    let project::Projected { mass_matrix, forcing, generalized } = projected;
+    s.finish(mass_matrix, forcing, generalized, energies, Derivation::Newton(Box::new(record)))
+}
+
+/// Products of terms Newton–Euler's canonical forms may take (see [`eom_sym::Budget`]):
+/// a chain of 16 links in absolute angles takes a third of it; one in relative angles
+/// passes it at 9 links.
+pub const CANONICAL_BUDGET: u64 = 600_000;
+
+type Derived = (NewtonTerms, project::Projected, crate::skeleton::Energies);
+
+pub(crate) fn too_large() -> MechError {
+    MechError::TooLarge {
+        method: "Newton–Euler".into(),
+        what: "its free-body equations and the elimination of their reactions".into(),
+        budget: CANONICAL_BUDGET,
+        hint: "derive it by Lagrange's equations, which keep large equations in the working \
+               form"
+            .into(),
+    }
+}
+
+/// Past the bound, the steps stop at the next of these checks.
+fn within(s: &mut Skeleton) -> Result<(), MechError> {
+    if s.ex().over_budget() { Err(too_large()) } else { Ok(()) }
+}
+
+/// The steps of [`newton`], within the bound it sets.
+fn derive(s: &mut Skeleton, system: &System) -> Result<Derived, MechError> {
     let (checks, problems) =
         crate::kinematics::point_checks(s.ex(), system, crate::Form::Canonical);
     if let Some((_, e)) = problems.into_iter().next() {
@@ -50,9 +87,11 @@ pub fn newton(system: &System) -> Result<Equations, MechError> {
     let unknowns = unknowns::declare(s.ex(), system)?;
     unknowns::count(system, unknowns.len())?;
     let energies = s.energies(system)?;
+    within(s)?;
 
     let free_bodies = free_body::cut_free(s.ex(), system, &energies.loads, &unknowns)?;
     let equations = free_body::balance(s.ex(), &free_bodies);
+    within(s)?;
     let ex = s.ex();
     let residuals: Vec<Id> = equations
         .iter()
@@ -61,8 +100,8 @@ pub fn newton(system: &System) -> Result<Equations, MechError> {
             ex.canonical(r)
         })
         .collect();
-    let projected =
-        project::project(&mut s, system, &free_bodies, &equations, &residuals, &unknowns)?;
+    let projected = project::project(s, system, &free_bodies, &equations, &residuals, &unknowns)?;
+    within(s)?;
 
     let ex = s.ex();
     let elimination = eliminate::eliminate(ex, &equations, &residuals, &unknowns)?;
@@ -82,8 +121,7 @@ pub fn newton(system: &System) -> Result<Equations, MechError> {
         determinant: cramer.map(|c| c.determinant),
         friction,
     };
-    let project::Projected { mass_matrix, forcing, generalized } = projected;
-    s.finish(mass_matrix, forcing, generalized, energies, Derivation::Newton(Box::new(record)))
+    Ok((record, projected, energies))
 }
 
 #[cfg(test)]

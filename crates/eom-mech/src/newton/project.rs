@@ -38,6 +38,10 @@ pub(crate) fn project(
     let mut forcing = Vec::with_capacity(n);
     let mut generalized = Vec::with_capacity(n);
     for (i, &qi) in q.iter().enumerate() {
+        if s.ex().over_budget() {
+            // Past the bound the caller reports it; the rest would be wasted.
+            break;
+        }
         let ex = s.ex();
         let mut parts = Vec::new();
         let mut applied = Vec::new();
