@@ -24,7 +24,7 @@ pub const CANONICAL_BUDGET: u64 = 2_000_000;
 /// Derives the equations of motion of `system` by Lagrange's equations (9). The
 /// equations are first built in the working form, whose size does not depend on the
 /// choice of coordinates; where their canonical form is small (at most
-/// [`CANONICAL_MAX_TERMS`] terms), the derivation is done again in canonical form, with
+/// 2000 terms multiplied out, `CANONICAL_MAX_TERMS`), the derivation is done again in canonical form, with
 /// every term of eq. (9) recorded for the report.
 pub fn lagrange(system: &System) -> Result<Equations, MechError> {
     lagrange_in(system, None)
