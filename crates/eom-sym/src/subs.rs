@@ -49,6 +49,24 @@ impl Exprs {
         r
     }
 
+    /// How deeply function calls nest in `e`: 0 without a call, 1 for `sin(x)`, 2 for
+    /// `sin(cos(x))`, … (one walk of its DAG). Every derivative of a call multiplies by the
+    /// derivative of its argument, so the work of derivations grows with this depth.
+    pub fn call_depth(&self, e: Id) -> usize {
+        let mut depth: std::collections::HashMap<Id, usize> = std::collections::HashMap::new();
+        // Children are interned before their parents: ascending ids are a topological order.
+        for id in self.reachable(&[e]) {
+            let d = match self.node(id) {
+                Node::Num(_) | Node::Sym(_) => 0,
+                Node::Add(xs) | Node::Mul(xs) => xs.iter().map(|x| depth[x]).max().unwrap_or(0),
+                Node::Pow(b, x) => depth[b].max(depth[x]),
+                Node::Call(_, a) => depth[a] + 1,
+            };
+            depth.insert(id, d);
+        }
+        depth[&e]
+    }
+
     /// Whether [`Exprs::tree_size`] of `e` is at most `limit`, walking at most about
     /// `limit` nodes (a tree larger than the limit is recognized without walking its DAG).
     pub fn tree_size_at_most(&self, e: Id, limit: u64) -> bool {

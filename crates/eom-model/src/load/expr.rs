@@ -11,6 +11,11 @@ use crate::diag::{Diagnostic, line_col};
 use crate::names::{RESERVED, nearest};
 use crate::raw::Text;
 
+/// How deeply function calls may nest in one expression of a model, its definitions
+/// substituted (`sin(sin(…))`): far beyond any mechanism, and a bound on the derivations'
+/// work (issue 16: 250 nested sines took half a minute to derive).
+pub(crate) const MAX_CALL_DEPTH: usize = 64;
+
 impl Loader<'_> {
     /// The byte offset in the file of byte `offset` of a string value's text, following
     /// escapes and line-ending backslashes.
@@ -34,7 +39,27 @@ impl Loader<'_> {
             defs.get(name).copied().or_else(|| ex.lookup(name).map(|s| ex.sym(s)))
         });
         let e = match result {
-            Ok(id) => return Some(id),
+            Ok(id) => {
+                let depth = self.sys.exprs.call_depth(id);
+                if depth > MAX_CALL_DEPTH {
+                    self.diags.push(
+                        Diagnostic::new(
+                            format!(
+                                "functions nest {depth} deep here, through the definitions it \
+                                 uses (at most {MAX_CALL_DEPTH})"
+                            ),
+                            t.span(),
+                        )
+                        .help(
+                            "each level multiplies the work of every derivative; no model \
+                             of a mechanism nests sines this deep — introduce a coordinate \
+                             or a parameter instead",
+                        ),
+                    );
+                    return None;
+                }
+                return Some(id);
+            }
             Err(e) => e,
         };
         let (message, span, help) = match e {
