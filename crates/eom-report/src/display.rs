@@ -13,8 +13,12 @@ use eom_sym::{Exprs, Id, SymbolKind};
 /// terms.
 const CANONICAL_TERMS: u64 = 2_000;
 
-/// Products of terms that canonical form may take (see [`eom_sym::Budget`]).
+/// Products of terms that canonical form may take (see [`eom_sym::Budget`]), for one
+/// expression and for all of a report's together (thirty point masses moving with the
+/// product of thirty cosines: each entry's form is within its bound, and there are a
+/// thousand entries).
 const CANONICAL_BUDGET: u64 = 50_000;
+const REPORT_BUDGET: u64 = 500_000;
 
 /// An expression whose text would have more nodes than this is shown by its size.
 const TEXT_NODES: u64 = 2_000;
@@ -28,7 +32,8 @@ pub(crate) fn displayed(eq: &Equations) -> Cow<'_, Equations> {
     let mut d = eq.clone();
     let mut memo: HashMap<Id, Id> = HashMap::new();
     let ex = &mut d.system.exprs;
-    let mut show = |e: &mut Id| *e = shown(ex, *e, &mut memo);
+    let mut left = REPORT_BUDGET;
+    let mut show = |e: &mut Id| *e = shown(ex, *e, &mut memo, &mut left);
     for row in &mut d.mass_matrix {
         row.iter_mut().for_each(&mut show);
     }
@@ -64,17 +69,18 @@ pub(crate) fn displayed(eq: &Equations) -> Cow<'_, Equations> {
 
 /// `e` in canonical form if it is small multiplied out, else as it is if its text is
 /// small, else a stand-in symbol that names its size.
-fn shown(ex: &mut Exprs, e: Id, memo: &mut HashMap<Id, Id>) -> Id {
+fn shown(ex: &mut Exprs, e: Id, memo: &mut HashMap<Id, Id>, left: &mut u64) -> Id {
     if let Some(&s) = memo.get(&e) {
         return s;
     }
     let mut s = e;
-    if ex.expanded_size(&[e]) <= CANONICAL_TERMS {
-        let outer = ex.set_budget(Some(CANONICAL_BUDGET));
+    if *left > 0 && ex.expanded_size(&[e]) <= CANONICAL_TERMS {
+        let outer = ex.set_budget(Some(CANONICAL_BUDGET.min(*left)));
         let c = ex.canonical(e);
         if !ex.over_budget() {
             s = c;
         }
+        *left = left.saturating_sub(ex.budget().map_or(0, |b| b.used));
         ex.restore_budget(outer);
     }
     if !ex.tree_size_at_most(s, TEXT_NODES) {

@@ -27,6 +27,11 @@ const MAX_EXPAND_POWER: i64 = 16;
 /// unique, and [`Exprs::equivalent`] falls back to evaluation.
 const MAX_PRODUCT_TERMS: usize = 10_000;
 
+/// The largest size in bits of the coefficients of two factors that are multiplied out
+/// (their numerators and denominators together): beyond it the product stays a product,
+/// as numbers beyond 4096 bits stay unfolded (`number.rs`).
+const MAX_COEFFICIENT_BITS: usize = 8192;
+
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum Mode {
     /// Distribute products over sums only.
@@ -128,6 +133,12 @@ impl Exprs {
         if let Some(&r) = self.cache(mode).get(&e) {
             return r;
         }
+        // Past the bound nothing is cached, so a walk would visit a shared node once per
+        // path to it (exponentially often in a chain of squares): what is left stays as
+        // it is, and the caller, seeing the bound spent, does not take it for a form.
+        if self.over_budget() {
+            return e;
+        }
         let r = match self.node(e).clone() {
             Node::Num(_) | Node::Sym(_) => e,
             Node::Add(ts) => {
@@ -212,14 +223,24 @@ impl Exprs {
     /// `a * b` multiplied out, for `a` and `b` already in form.
     fn expand_product(&mut self, a: Id, b: Id, mode: Mode) -> Id {
         let (ta, tb) = (self.terms(a), self.terms(b));
+        // Each product of terms is charged by the size of the coefficients it multiplies:
+        // chains of squares of sums double their coefficients' digits at every level, and
+        // the arithmetic of those numbers, not the count of terms, is then the work.
+        let bits = self.coefficient_bits(&ta) + self.coefficient_bits(&tb);
+        if bits > MAX_COEFFICIENT_BITS {
+            // Past this the arithmetic of one coefficient (a gcd quadratic in its digits)
+            // outweighs any count of terms: the product stays a product.
+            return self.mul2(a, b);
+        }
+        let weight = 1 + bits / 256;
         if ta.len() == 1 && tb.len() == 1 {
-            if !self.spend(1) {
+            if !self.spend(weight) {
                 return self.mul2(a, b);
             }
             return self.monomial_product(a, b, mode);
         }
-        if ta.len().saturating_mul(tb.len()) > MAX_PRODUCT_TERMS || !self.spend(ta.len() * tb.len())
-        {
+        let work = ta.len().saturating_mul(tb.len()).saturating_mul(weight);
+        if ta.len().saturating_mul(tb.len()) > MAX_PRODUCT_TERMS || !self.spend(work) {
             return self.mul2(a, b);
         }
         let mut out = Vec::with_capacity(ta.len() * tb.len());
@@ -229,6 +250,23 @@ impl Exprs {
             }
         }
         self.add(&out)
+    }
+
+    /// The largest size in bits (numerator and denominator) of the coefficients of `terms`.
+    fn coefficient_bits(&self, terms: &[Id]) -> usize {
+        let bits = |r: &crate::Rational| (r.numer().bits() + r.denom().bits()) as usize;
+        terms
+            .iter()
+            .map(|&t| match self.node(t) {
+                Node::Num(r) => bits(r),
+                Node::Mul(fs) => match self.node(fs[0]) {
+                    Node::Num(r) => bits(r),
+                    _ => 0,
+                },
+                _ => 0,
+            })
+            .max()
+            .unwrap_or(0)
     }
 
     /// `x * y` for two terms already in form. Powers of a common base that meet can leave a

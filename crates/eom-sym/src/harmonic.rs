@@ -411,6 +411,10 @@ impl Exprs {
                 series = self.series_product(&series, &s)?;
             }
         }
+        // Writing the form out interns a few nodes per harmonic: charged too.
+        if !self.spend(4 * series.terms.len()) {
+            return None;
+        }
         self.series_form(&series)
     }
 
