@@ -73,14 +73,22 @@ pub(crate) fn cholesky_ok(m: &[Vec<f64>]) -> bool {
     let mut l = vec![vec![0.0; n]; n];
     let scale =
         m.iter().enumerate().map(|(i, r)| r[i].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    // The envelope: row `i` of L is zero before the first nonzero entry of row `i` of M,
+    // so the sums start there (a thousand uncoupled coordinates cost `n`, not `n³`).
+    let first: Vec<usize> =
+        m.iter().enumerate().map(|(i, r)| (0..i).find(|&k| r[k] != 0.0).unwrap_or(i)).collect();
     for j in 0..n {
-        let d = m[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
+        let d = m[j][j] - (first[j]..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
         if d.is_nan() || d <= 1e-12 * scale {
             return false;
         }
         l[j][j] = d.sqrt();
         for i in j + 1..n {
-            l[i][j] = (m[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / l[j][j];
+            if first[i] > j {
+                continue;
+            }
+            let from = first[i].max(first[j]);
+            l[i][j] = (m[i][j] - (from..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / l[j][j];
         }
     }
     true

@@ -446,33 +446,47 @@ fn mass_matrix(
     n: usize,
 ) -> Vec<Vec<Id>> {
     let zero = ex.zero();
+    // The components that move with each speed, in ascending order: a sparse index, so
+    // that a system of many loosely coupled coordinates (a thousand springs) costs what
+    // its nonzero entries cost, not `n²` times the number of components.
+    let moves: Vec<Vec<usize>> = (0..n)
+        .map(|s| (0..components.len()).filter(|&c| components[c].2[s].is_some()).collect())
+        .collect();
     // Pₛ per axis: Σ w ∂v/∂uₛ over the components of that axis.
     let mut p = vec![[zero; AXES]; n];
     for (s, ps) in p.iter_mut().enumerate() {
         for (axis, slot) in ps.iter_mut().enumerate() {
-            let terms: Vec<Id> = components
+            let terms: Vec<Id> = moves[s]
                 .iter()
+                .map(|&c| &components[c])
                 .filter(|c| c.0 == axis)
                 .filter_map(|c| c.2[s].map(|d| ex.mul2(c.1, d)))
                 .collect();
             *slot = ex.add(&terms);
         }
     }
-    // Which components move with each speed.
-    let moves: Vec<Vec<bool>> =
-        (0..n).map(|s| components.iter().map(|c| c.2[s].is_some()).collect()).collect();
-    let within = |s: usize, r: usize| moves[s].iter().zip(&moves[r]).all(|(&a, &b)| !a || b);
+    // Whether every component moving with `s` moves with `r` (both lists ascending).
+    let within = |s: usize, r: usize| {
+        let mut rs = moves[r].iter().peekable();
+        moves[s].iter().all(|c| {
+            while rs.next_if(|&&x| x < *c).is_some() {}
+            rs.next_if(|&&x| x == *c).is_some()
+        })
+    };
     let direct = |ex: &mut Exprs, r: usize, s: usize| {
-        let terms: Vec<Id> = components
-            .iter()
-            .filter_map(|(_, w, partial)| match (partial[r], partial[s]) {
-                (Some(a), Some(b)) => {
-                    let wa = ex.mul2(*w, a);
-                    Some(ex.mul2(wa, b))
-                }
-                _ => None,
-            })
-            .collect();
+        let mut terms = Vec::new();
+        let mut ss = moves[s].iter().peekable();
+        for &c in &moves[r] {
+            while ss.next_if(|&&x| x < c).is_some() {}
+            if ss.next_if(|&&x| x == c).is_none() {
+                continue;
+            }
+            let (_, w, partial) = &components[c];
+            if let (Some(a), Some(b)) = (partial[r], partial[s]) {
+                let wa = ex.mul2(*w, a);
+                terms.push(ex.mul2(wa, b));
+            }
+        }
         ex.add(&terms)
     };
     let mut m = vec![vec![zero; n]; n];
