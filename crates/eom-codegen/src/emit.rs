@@ -266,7 +266,9 @@ impl<'a> Emitter<'a> {
             return (base, Prec::Postfix);
         }
         if let Some(n) = k.to_i64() {
-            if n == 2 {
+            // A square written as a product repeats its base; past a few lines the base
+            // is not repeated (a chain of squares would double the text at each level).
+            if n == 2 && base.len() <= SQUARE_TEXT {
                 self.ops.muls += 1;
                 return (format!("{base} * {base}"), Prec::Product);
             }
@@ -280,6 +282,10 @@ impl<'a> Emitter<'a> {
         (format!("{base}.powf({})", number(k).0), Prec::Postfix)
     }
 }
+
+/// The longest base (as text) that a square writes twice, `b * b`; a longer one is
+/// `b.powi(2)`.
+const SQUARE_TEXT: usize = 200;
 
 /// The children of a node.
 fn children(ex: &Exprs, id: Id) -> Vec<Id> {

@@ -13,6 +13,39 @@ pub enum CodegenError {
         /// Why not.
         reason: String,
     },
+    /// The module would write more matrix entries than code generation does.
+    #[error(
+        "the generated code of `{model}` would write {entries} matrix entries (its mass \
+         matrix{}), more than the {limit} that code generation writes{}",
+        if *jacobians { " and Jacobians" } else { "" },
+        if *jacobians { "; generate without the Jacobians (`eom codegen --no-jacobians`, `Options::jacobians = false`)" } else { "; derive and simulate it with `eom derive`, `eom simulate` (the tape), which have no such bound" }
+    )]
+    TooLarge {
+        /// The model's name.
+        model: String,
+        /// Entries of the mass matrix and the Jacobians.
+        entries: usize,
+        /// Whether the Jacobians were asked for.
+        jacobians: bool,
+        /// The bound.
+        limit: usize,
+    },
+    /// The generated source would be longer than code generation formats.
+    #[error(
+        "the generated code of `{model}` would be {bytes} bytes long, more than the {limit} \
+         that code generation formats{}",
+        if *jacobians { "; its Jacobians are most of it: generate without them (`eom codegen --no-jacobians`, `Options::jacobians = false`)" } else { "" }
+    )]
+    TooLong {
+        /// The model's name.
+        model: String,
+        /// The length of the unformatted source.
+        bytes: usize,
+        /// Whether the Jacobians were asked for.
+        jacobians: bool,
+        /// The bound.
+        limit: usize,
+    },
     /// The model could not be loaded (its diagnostics) or derived.
     #[error(transparent)]
     Model(#[from] eom_model::DeriveError),

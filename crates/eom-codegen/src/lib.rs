@@ -120,13 +120,44 @@ pub fn generate(eq: &eom_mech::Equations, opts: &Options) -> Result<String, Code
     Ok(generate_with_stats(eq, opts)?.0)
 }
 
+/// The most matrix entries a generated module may write: its mass matrix and, unless
+/// left out, its Jacobians (a 64-link chain has 12 600; 180 coordinates with Jacobians,
+/// 316 without, reach it). The work and the formatter's memory grow with the entries: a
+/// thousand coordinates took minutes and gigabytes.
+pub const MAX_ENTRIES: usize = 100_000;
+
+/// The longest generated source (before formatting) that is formatted and returned: a
+/// 64-link chain in absolute angles with its Jacobians is just below it (8.7 MB formatted).
+pub const MAX_SOURCE_BYTES: usize = 8_000_000;
+
 /// [`generate`], with statistics of what was generated.
 pub fn generate_with_stats(
     eq: &eom_mech::Equations,
     opts: &Options,
 ) -> Result<(String, Stats), CodegenError> {
     names::check(eq)?;
+    let speeds = eq.state.n_speeds();
+    let states = eq.state.n_coordinates() + speeds + eq.system.inputs.len();
+    let jacobians = if opts.jacobians { speeds.saturating_mul(states) } else { 0 };
+    let entries = speeds.saturating_mul(speeds).saturating_add(jacobians);
+    if entries > MAX_ENTRIES {
+        return Err(CodegenError::TooLarge {
+            model: eq.system.name.clone(),
+            entries,
+            jacobians: opts.jacobians,
+            limit: MAX_ENTRIES,
+        });
+    }
     let (source, stats, cuts) = module::module(eq, opts);
+    // The formatter holds some sixty times the source in memory.
+    if source.len() > MAX_SOURCE_BYTES {
+        return Err(CodegenError::TooLong {
+            model: eq.system.name.clone(),
+            bytes: source.len(),
+            jacobians: opts.jacobians,
+            limit: MAX_SOURCE_BYTES,
+        });
+    }
     let formatted = format::format(&source, &cuts)?;
     let mut text = String::new();
     if let Some(h) = &opts.header {
