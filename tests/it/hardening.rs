@@ -492,3 +492,46 @@ fn a_huge_literal_exponent_under_nested_derivatives_is_bounded() {
         r#"ue*l^1*doe*l^1*dot(ph2*do*ddot(h2*dot(phi)^3/14^g70^g72^gm2^m^g^l_927rm^g0^(h2*dot(phi)^1/m*gNmxi)^5555555555555500000000000000000000000000000000000017718161733992724706/hih*i)^4/hi)"#,
     );
 }
+
+/// The parse fuzzer's passes with the canonical form of the input and of every derivative,
+/// without the target's guard (`eom_fuzz::expansion_estimate`): the core bounds them.
+fn canonical_passes_are_bounded(text: &str) {
+    bounded(text, Duration::from_secs(20), || {
+        let mut ex = store();
+        ex.coordinate("phi");
+        ex.parameter("l");
+        let Ok(e) = ex.parse_declaring(text) else { return };
+        let c = ex.canonical(e);
+        let _ = ex.to_text(c);
+        let symbols: Vec<_> = ex.names().map(str::to_string).collect();
+        for name in symbols {
+            let s = ex.lookup(&name).unwrap();
+            let d = ex.diff(e, s);
+            let c = ex.canonical(d);
+            assert!(ex.dag_size(&[c]) < 1_000_000, "d/d{name}");
+            let _ = ex.to_text(c);
+        }
+        let d = ex.dt(e);
+        let c = ex.canonical(d);
+        let _ = ex.to_text(c);
+    });
+}
+
+#[test]
+fn a_sine_of_a_long_offset_sum_and_its_derivatives_are_bounded() {
+    // The parse fuzzer's timeout (over 2 s, issue 16.3): a 152-byte input of lines of this
+    // kind, `sin` of a long sum of products of symbols, then the derivative of the whole
+    // by every symbol and their canonical forms.
+    let line = "x - L1*sin(phi - LS*sinn1a-gs*(oc2 -  - L1ls*i09-e-4 -  - L1ls*9-e-n))";
+    canonical_passes_are_bounded(line);
+    let lines = [
+        line,
+        "\n - L1*sin(phi - LS*sinn1b-gs*(oc3 -  - L1ls*i08-e-4 -  - L1ls*8-e-n))",
+        "\n - L2*cos(phi - LS*sinn1c-gs*(oc4 -  - L2ls*i07-e-4 -  - L2ls*7-e-n))",
+        "\n - L3*sin(phi + x - LS*sinn1d-gs*(oc5 - L3ls*i06-e-4 - L3ls*6-e-n))",
+    ];
+    canonical_passes_are_bounded(&lines.concat());
+    // The same kind at scale: the sine of a sum of 200 products of two symbols.
+    let sum: Vec<String> = (0..200).map(|i| format!("a{i}*b{i}")).collect();
+    canonical_passes_are_bounded(&format!("x - l*sin(phi - {})^3", sum.join(" - ")));
+}

@@ -294,13 +294,13 @@ fn a_slow_derivation_is_stopped_and_a_page_runs_one_at_a_time() {
     assert_eq!(after.json()["ok"], true);
 }
 
-/// A 32-link chain derived by both methods needs more than 80 MiB of address space in a
-/// debug build (its working form is small, but Newton–Euler's canonical forms go up to their
-/// bound), where the worker of `eom serve` starts in less.
+/// A 40-link chain derived by both methods needs more than 64 MiB of address space in a
+/// debug build (the mass matrix and forcing of its working form, the report's canonical
+/// forms), where the worker of `eom serve` starts in less.
 #[test]
 fn a_derivation_that_needs_too_much_memory_is_stopped() {
-    let s = serve(&["--memory-mb", "80", "--timeout", "120"]);
-    let r = post(s.port, "/api/derive", &json!({"name": "chain.toml", "text": chain(32)}), "a");
+    let s = serve(&["--memory-mb", "64", "--timeout", "120"]);
+    let r = post(s.port, "/api/derive", &json!({"name": "chain.toml", "text": chain(40)}), "a");
     assert_eq!(r.status, 422);
-    assert_eq!(r.json()["error"], "the derivation ran out of memory (the limit is 80 MiB)");
+    assert_eq!(r.json()["error"], "the derivation ran out of memory (the limit is 64 MiB)");
 }
