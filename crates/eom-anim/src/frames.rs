@@ -1,11 +1,11 @@
 //! The scene evaluated along a trajectory: numbers per frame.
 
+use eom_mech::Shape;
 use eom_sim::Solution;
 use eom_sym::{Id, Tape};
 
 use crate::AnimError;
 use crate::scene::Scene;
-use crate::shape::Shape;
 
 /// One shape at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]

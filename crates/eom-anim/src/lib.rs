@@ -3,9 +3,10 @@
 //! A [`Scene`] holds what is drawn of a [`System`](eom_mech::System): [`Part`]s, each a
 //! [`Shape`] (a rod between two points, a disc of a radius with its angle, a box, a point
 //! mass) whose geometry is given by expressions of the coordinates. A model may give its
-//! own shapes; where it does not, [`Scene::defaults`] draws them from the kinematics: a
-//! wheel from a rolling contact or a rolling definition, a link from its joints through
-//! the centre of mass, a cart as a box on its track. [`Scene::frames`] evaluates the scene
+//! own shapes (a model file's `[[shapes]]`, the system's [`shapes`](eom_mech::System::shapes),
+//! drawn by [`Scene::of`]); where it does not, [`Scene::defaults`] draws them from the
+//! kinematics: a wheel from a rolling contact or a rolling definition, a link from its
+//! joints through the centre of mass, a cart as a box on its track. [`Scene::frames`] evaluates the scene
 //! at every sample of a simulated trajectory (through a compiled tape), and the writers
 //! turn the [`Frames`] of one model, or of several on the same scale side by side, into an
 //! animated SVG ([`svg::animated`], SMIL: plays in any browser) or a GIF ([`gif::gif`]),
@@ -52,13 +53,12 @@ mod frames;
 pub mod gif;
 pub mod raster;
 mod scene;
-mod shape;
 pub mod svg;
 
+pub use eom_mech::{Part, Shape};
 pub use frames::{Frame, Frames, Geometry};
 pub use raster::Rasterizer;
 pub use scene::Scene;
-pub use shape::{Part, Shape};
 
 /// Why a scene or an animation could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -1,11 +1,10 @@
 //! A scene: the shapes of a system's bodies, given explicitly or drawn by default from the
 //! kinematics, and the ground, pivots, pins and centres of mass that go with them.
 
-use eom_mech::{Body, ContactKind, System};
+use eom_mech::{Body, ContactKind, Part, Shape, System};
 use eom_sym::{Exprs, Id, Symbol, SymbolKind};
 
 use crate::AnimError;
-use crate::shape::{Part, Shape};
 
 /// What is drawn of one system, as expressions in the scene's own store (a copy of the
 /// system's, with the default shapes' expressions added).
@@ -45,7 +44,8 @@ pub(crate) struct Symbols {
 impl Scene {
     /// The scene of `system`: `explicit` parts replace the default shapes of the bodies they
     /// name (a part without a body is added), and every other body gets its default shape
-    /// ([`Scene::defaults`]). The parts' [`Id`]s live in `system.exprs`.
+    /// ([`Scene::defaults`]). The parts' [`Id`]s live in `system.exprs`. The system's own
+    /// [`shapes`](System::shapes) are not used unless they are `explicit` ([`Scene::of`]).
     ///
     /// Fails when an explicit part names no body of the system.
     pub fn new(system: &System, explicit: &[Part]) -> Result<Scene, AnimError> {
@@ -121,7 +121,15 @@ impl Scene {
         })
     }
 
-    /// The scene with every body's default shape:
+    /// The scene of `system` as its model draws it: its own [`shapes`](System::shapes) (a
+    /// model file's `[[shapes]]`) for the bodies they name, and the default shapes
+    /// ([`Scene::defaults`]) for every other body. For a system without shapes it is
+    /// [`Scene::defaults`].
+    pub fn of(system: &System) -> Result<Scene, AnimError> {
+        Scene::new(system, &system.shapes)
+    }
+
+    /// The scene with every body's default shape (the system's own shapes are not used):
     ///
     /// - a body with a rolling contact, or whose angle turns with its centre's horizontal
     ///   motion as rolling demands (`ω ρ = −ẋ` for a constant `ρ`, the centre's height

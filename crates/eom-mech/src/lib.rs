@@ -58,6 +58,7 @@ mod inertial;
 mod kinematics;
 mod lagrange;
 mod newton;
+mod shape;
 mod skeleton;
 mod state;
 mod system;
@@ -75,6 +76,7 @@ pub use newton::{
     Axis, BodyForce, CRAMER_MAX, ForceOrigin, FreeBody, FreeBodyEquation, FrictionCheck,
     NewtonTerms, Reaction, ReactionAxis, ReducedEquation, Substitution, newton,
 };
+pub use shape::{Part, Shape};
 pub use state::{Block, State};
 pub use system::{
     Body, Contact, ContactKind, Definition, Joint, JointKind, Load, LoadKind, Parameter, Quantity,

@@ -1,8 +1,10 @@
-//! The mechanical system as data: parameters, coordinates, inputs, bodies and loads.
+//! The mechanical system as data: parameters, coordinates, inputs, bodies, loads, joints,
+//! contacts, and the shapes it is drawn with.
 
 use eom_sym::{Exprs, Id, Symbol, SymbolKind};
 
 use crate::MechError;
+use crate::shape::Part;
 
 /// A named quantity of the model: a parameter, coordinate or input.
 #[derive(Clone, Debug)]
@@ -152,6 +154,10 @@ pub struct System {
     pub joints: Vec<Joint>,
     /// Contacts of bodies with the ground (Newton–Euler: their reaction forces).
     pub contacts: Vec<Contact>,
+    /// How the model is drawn, where it says so (a model file's `[[shapes]]`): no method
+    /// derives anything from them; an animation draws them instead of the default shapes
+    /// of their bodies.
+    pub shapes: Vec<Part>,
 }
 
 /// One component of a reaction force: an unknown of the Newton–Euler equations.
@@ -302,6 +308,7 @@ impl System {
             loads: Vec::new(),
             joints: Vec::new(),
             contacts: Vec::new(),
+            shapes: Vec::new(),
         }
     }
 
@@ -448,6 +455,15 @@ impl System {
         }
         self.check_reaction_names(&contact.reactions)?;
         self.contacts.push(contact);
+        Ok(())
+    }
+
+    /// Adds a shape to draw. The body it belongs to, if any, must exist.
+    pub fn add_shape(&mut self, part: Part) -> Result<(), MechError> {
+        if let Some(b) = &part.body {
+            self.body(b)?;
+        }
+        self.shapes.push(part);
         Ok(())
     }
 

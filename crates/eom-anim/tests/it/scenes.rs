@@ -143,6 +143,30 @@ fn explicit_shapes_replace_the_defaults_of_their_body() {
 }
 
 #[test]
+fn the_systems_own_shapes_are_its_scene() {
+    let mut system = model("wheel_rod");
+    let ex = &mut system.exprs;
+    let centre = [ex.parse("x").unwrap(), ex.zero()];
+    let size = [ex.parse("2*r").unwrap(), ex.parse("r").unwrap()];
+    let block = Part::of("wheel", Shape::Box { centre, size, angle: None });
+    system.add_shape(block).unwrap();
+    let wrong = Part::of("pole", Shape::Point { at: centre });
+    let err = system.add_shape(wrong).unwrap_err();
+    assert_eq!(err.to_string(), "no body named `pole`");
+    assert_eq!(system.shapes.len(), 1);
+    assert_eq!(
+        describe(&Scene::of(&system).unwrap()),
+        [
+            "wheel: box at [x, 0] size [2*r, r] angle none",
+            "rod: rod [x, 0] to [-2*l*sin(phi) + x, 2*l*cos(phi)]",
+        ]
+    );
+    // The defaults leave the system's shapes out.
+    let defaults = describe(&Scene::defaults(&system).unwrap());
+    assert_eq!(defaults[0], "wheel: disc at [x, 0] radius r angle -x/r");
+}
+
+#[test]
 fn frames_follow_the_trajectory() {
     let f = frames("wheel_rod", &[0.0, 0.1, 0.0, 0.0], &[0.0], 1.0, 11);
     assert_eq!(f.frames.len(), 11);

@@ -1,8 +1,10 @@
-//! What is drawn: shapes whose geometry is given by expressions of the coordinates.
+//! How a model is drawn: shapes whose geometry is given by expressions of the coordinates.
+//! A model file's `[[shapes]]` tables are [`Part`]s of its [`System`](crate::System);
+//! eom-anim draws them, and draws every body without one by default from the kinematics.
 
 use eom_sym::Id;
 
-/// A shape in the plane, every field an expression (an [`Id`] in the scene's store) of the
+/// A shape in the plane, every field an expression (an [`Id`] in the system's store) of the
 /// coordinates, their velocities, the parameters and the inputs, evaluated at each frame.
 ///
 /// Angles are in radians, counter-clockwise positive, as in the model file; `None` means
