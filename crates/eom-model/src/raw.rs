@@ -28,6 +28,8 @@ pub(crate) struct RawModel {
     pub joints: Vec<Spanned<RawJoint>>,
     #[serde(default)]
     pub contacts: Vec<Spanned<RawContact>>,
+    #[serde(default)]
+    pub shapes: Vec<Spanned<RawShape>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -113,4 +115,21 @@ pub(crate) struct RawContact {
     pub body: Option<Text>,
     pub point: Option<Spanned<Vec<Text>>>,
     pub reactions: Option<Spanned<Vec<Text>>>,
+}
+
+/// A shape the animation draws: every key any kind of shape may have; which ones a shape
+/// needs depends on its `type`.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawShape {
+    #[serde(rename = "type")]
+    pub kind: Text,
+    pub body: Option<Text>,
+    pub from: Option<Spanned<Vec<Text>>>,
+    pub to: Option<Spanned<Vec<Text>>>,
+    pub centre: Option<Spanned<Vec<Text>>>,
+    pub radius: Option<Text>,
+    pub size: Option<Spanned<Vec<Text>>>,
+    pub angle: Option<Text>,
+    pub at: Option<Spanned<Vec<Text>>>,
 }

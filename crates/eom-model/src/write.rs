@@ -6,7 +6,7 @@
 
 use std::fmt::Write;
 
-use eom_mech::{ContactKind, JointKind, LoadKind, ReactionComponent, System};
+use eom_mech::{ContactKind, JointKind, LoadKind, ReactionComponent, Shape, System};
 use eom_sym::Id;
 
 /// The model file of `sys`, starting with `header` as `#` comment lines (may be empty).
@@ -151,6 +151,38 @@ pub fn to_toml(sys: &System, header: &str) -> String {
             reactions(&c.reactions)
         );
         optional(&mut out, "description", &c.description);
+    }
+    for p in &sys.shapes {
+        let kind = match p.shape {
+            Shape::Rod { .. } => "rod",
+            Shape::Disc { .. } => "disc",
+            Shape::Box { .. } => "box",
+            Shape::Point { .. } => "point",
+        };
+        let _ = writeln!(out, "\n[[shapes]]\ntype = {}", quote(kind));
+        if let Some(b) = &p.body {
+            let _ = writeln!(out, "body = {}", quote(b));
+        }
+        match p.shape {
+            Shape::Rod { from, to } => {
+                let _ = writeln!(out, "from = {}\nto = {}", vector(from), vector(to));
+            }
+            Shape::Disc { centre, radius, angle } => {
+                let _ = writeln!(out, "centre = {}\nradius = {}", vector(centre), expr(radius));
+                if let Some(a) = angle {
+                    let _ = writeln!(out, "angle = {}", expr(a));
+                }
+            }
+            Shape::Box { centre, size, angle } => {
+                let _ = writeln!(out, "centre = {}\nsize = {}", vector(centre), vector(size));
+                if let Some(a) = angle {
+                    let _ = writeln!(out, "angle = {}", expr(a));
+                }
+            }
+            Shape::Point { at } => {
+                let _ = writeln!(out, "at = {}", vector(at));
+            }
+        }
     }
     out
 }

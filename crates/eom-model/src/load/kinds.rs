@@ -1,4 +1,4 @@
-//! The kinds of load, joint and contact as tables: each kind is one entry that names its
+//! The kinds of load, joint, contact and shape as tables: each kind is one entry that names its
 //! `type`, the keys it requires and those it takes optionally, and what builds it. The
 //! checks every family shares (an unknown `type`, keys a kind does not take, keys missing)
 //! work from those entries.
@@ -12,7 +12,8 @@ use crate::diag::Diagnostic;
 use crate::names::nearest;
 use crate::raw::Text;
 
-/// A key of a `[[loads]]`, `[[joints]]` or `[[contacts]]` table that only some kinds take.
+/// A key of a `[[loads]]`, `[[joints]]`, `[[contacts]]` or `[[shapes]]` table that only some
+/// kinds take.
 pub(super) trait Key: Copy + Eq + 'static {
     /// The table as written.
     type Raw;
@@ -26,11 +27,12 @@ pub(super) trait Key: Copy + Eq + 'static {
     fn hint(self) -> Option<&'static str>;
 }
 
-/// A kind of a family (the loads, the joints or the contacts), parsed from a table's `type`.
+/// A kind of a family (the loads, the joints, the contacts or the shapes), parsed from a
+/// table's `type`.
 pub(super) trait Kind: Copy + Eq + 'static {
     /// The keys of the family's tables.
     type Key: Key;
-    /// What the family is called in diagnostics: `load`, `joint`, `contact`.
+    /// What the family is called in diagnostics: `load`, `joint`, `contact`, `shape`.
     const NOUN: &'static str;
     /// Every kind, in the order diagnostics list them.
     const ALL: &'static [Self];
@@ -255,6 +257,7 @@ mod tests {
     use crate::load::contacts::ContactType;
     use crate::load::joints::JointType;
     use crate::load::loads::LoadType;
+    use crate::load::shapes::ShapeType;
 
     /// A family's table holds together: each `type` names its kind, no kind has a key twice,
     /// and every key of the family's tables is taken by some kind.
@@ -277,5 +280,6 @@ mod tests {
         consistent::<LoadType>();
         consistent::<JointType>();
         consistent::<ContactType>();
+        consistent::<ShapeType>();
     }
 }

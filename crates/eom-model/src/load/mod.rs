@@ -10,6 +10,7 @@ mod kinds;
 mod loads;
 mod quantities;
 mod read;
+mod shapes;
 
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
@@ -179,6 +180,9 @@ impl<'a> Loader<'a> {
         }
         for c in &raw.contacts {
             self.contact(c);
+        }
+        for s in &raw.shapes {
+            self.shape(s);
         }
         self.check_coordinates_move(raw);
         self.check_constraints();

@@ -7,6 +7,7 @@ use super::contacts::ContactType;
 use super::joints::JointType;
 use super::kinds::Kind;
 use super::loads::LoadType;
+use super::shapes::ShapeType;
 use crate::diag::Diagnostic;
 use crate::names::nearest;
 use crate::raw::RawModel;
@@ -159,6 +160,7 @@ fn toml_diagnostic(source: &str, e: &toml::de::Error) -> Diagnostic {
                 let types = match written {
                     "[[joints]]" => JointType::names(),
                     "[[contacts]]" => ContactType::names(),
+                    "[[shapes]]" => ShapeType::names(),
                     _ => LoadType::names(),
                 };
                 format!("add `type = \"...\"`: one of {}", types.join(", "))
