@@ -5,7 +5,8 @@
 //! the `eom_sim::Dynamics` impl.
 
 use eom_models::{
-    cart_pole, double_pendulum, wheel_rod, wheel_rod_couple, wheel_rod_friction, wheel_rod_motor,
+    cart_pole, cart_pole_shapes, double_pendulum, wheel_rod, wheel_rod_couple, wheel_rod_friction,
+    wheel_rod_motor,
 };
 use eom_sim::Dynamics;
 use eom_sym::{Id, Symbol, Tape};
@@ -209,6 +210,7 @@ macro_rules! case {
 }
 
 case!(CartPole, cart_pole, CartPole, [m_c, m_p, l, Theta_p, g]);
+case!(CartPoleShapes, cart_pole_shapes, CartPoleShapes, [m_c, m_p, l, Theta_p, g]);
 case!(DoublePendulum, double_pendulum, DoublePendulum, [m_1, m_2, l_1, l_2, g]);
 case!(WheelRod, wheel_rod, WheelRod, [m_r, Theta_r, m_w, Theta_w, l, r, g]);
 case!(WheelRodCouple, wheel_rod_couple, WheelRodCouple, [m_r, Theta_r, m_w, Theta_w, l, r, g]);
@@ -224,6 +226,7 @@ case!(WheelRodMotor, wheel_rod_motor, WheelRodMotor, [m_r, Theta_r, m_w, Theta_w
 macro_rules! for_every_model {
     ($f:ident) => {{
         $f::<CartPole>();
+        $f::<CartPoleShapes>();
         $f::<DoublePendulum>();
         $f::<WheelRod>();
         $f::<WheelRodCouple>();
@@ -246,6 +249,7 @@ fn every_model_file_is_covered() {
     files.sort();
     let covered = [
         CartPole::NAME,
+        CartPoleShapes::NAME,
         DoublePendulum::NAME,
         WheelRod::NAME,
         WheelRodCouple::NAME,

@@ -24,6 +24,7 @@ fn newton_equals_lagrange_for_every_model() {
         "wheel_rod_couple",
         "wheel_rod_friction",
         "cart_pole",
+        "cart_pole_shapes",
         "double_pendulum",
     ] {
         let n = newton(name);

@@ -11,6 +11,7 @@
 extern crate std;
 
 include!("cart_pole.rs");
+include!("cart_pole_shapes.rs");
 include!("double_pendulum.rs");
 include!("wheel_rod.rs");
 include!("wheel_rod_couple.rs");

@@ -167,6 +167,35 @@ fn the_systems_own_shapes_are_its_scene() {
 }
 
 #[test]
+fn a_model_files_shapes_replace_the_defaults() {
+    let system = model("cart_pole_shapes");
+    let scene = Scene::of(&system).unwrap();
+    assert_eq!(
+        describe(&scene),
+        [
+            "cart: box at [x, 0] size [4*l/5, 3*l/10] angle none",
+            "cart: disc at [-l/4 + x, -3*l/20] radius l/10 angle -10*x/l",
+            "cart: disc at [l/4 + x, -3*l/20] radius l/10 angle -10*x/l",
+            "pole: rod [x, 0] to [-2*l*sin(phi) + x, 2*l*cos(phi)]",
+        ]
+    );
+    // No default box to stand on: the ground is the track's, under the wheels.
+    assert_eq!(scene.exprs.to_text(scene.ground.unwrap()), "-l/4");
+    // At the parameters' values (l = 0.5 m): a cart of 0.4 m by 0.15 m.
+    let solution = crate::simulate(&system, &[0.0, 0.2, 0.0, 0.0], &[0.0], 0.1, 2);
+    let values: Vec<f64> = system.parameters.iter().map(|p| p.value).collect();
+    let frames = scene.frames(&values, &solution).unwrap();
+    let Geometry::Box { centre, size, angle } = frames.frames[0].parts[0] else { panic!("a box") };
+    assert_eq!((centre, size, angle), ([0.0, 0.0], [0.4, 0.15], None));
+    assert_eq!(frames.ground, Some(-0.125));
+    // Its defaults are those of cart_pole.
+    assert_eq!(
+        describe(&Scene::defaults(&system).unwrap())[0],
+        "cart: box at [x, 0] size [1/2, 1/4] angle none"
+    );
+}
+
+#[test]
 fn frames_follow_the_trajectory() {
     let f = frames("wheel_rod", &[0.0, 0.1, 0.0, 0.0], &[0.0], 1.0, 11);
     assert_eq!(f.frames.len(), 11);
