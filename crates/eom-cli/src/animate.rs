@@ -103,13 +103,14 @@ impl Animation {
         Ok(Animation { settings, options })
     }
 
-    /// Simulates each model and evaluates its default scene along the trajectory.
+    /// Simulates each model and evaluates its scene (its own shapes, default ones for the
+    /// bodies it gives none) along the trajectory.
     pub fn frames(&self, models: &[&Path]) -> Result<Vec<Frames>, Failure> {
         let mut panels = Vec::new();
         for &path in models {
             let run = simulate_model(path, &self.settings)?;
             let system = crate::load_model(path)?;
-            let scene = Scene::defaults(&system)
+            let scene = Scene::of(&system)
                 .map_err(|e| Failure::Model(format!("{}: {e}", path.display())))?;
             let values: Vec<f64> = run.parameters.iter().map(|p| p.1).collect();
             let frames = scene

@@ -232,6 +232,34 @@ fn simulate_gives_the_plot_and_the_animation_and_bounds_the_time() {
 }
 
 #[test]
+fn the_animation_draws_a_models_own_shapes() {
+    let s = serve(&[]);
+    let wheels = |v: &Value| v["animation"].as_str().unwrap().matches("fill=\"#e6e6e6\"").count();
+    let text = model("cart_pole_shapes.toml");
+    let r = json!({"name": "cart_pole_shapes.toml", "text": text, "t_end": 0.5});
+    let a = post(s.port, "/api/simulate", &r, "a").json();
+    assert_eq!(a["ok"], true, "{a}");
+    assert_eq!(wheels(&a), 2, "the cart's two wheels");
+    // Beside the paper's model, whose wheel is its default shape: three wheels.
+    let both = json!({
+        "name": "wheel_rod.toml", "text": model("wheel_rod.toml"), "t_end": 0.5,
+        "compare": {"name": "cart_pole_shapes.toml", "text": text},
+    });
+    let b = post(s.port, "/api/simulate", &both, "a").json();
+    assert_eq!(b["ok"], true, "{b}");
+    assert_eq!(wheels(&b), 3);
+    // A shape of a body the model does not have is a diagnostic at its line.
+    let line = text.lines().position(|l| l == "body = \"pole\"").unwrap() + 1;
+    let wrong = text.replace("body = \"pole\"", "body = \"poles\"");
+    let r = json!({"name": "cart_pole_shapes.toml", "text": wrong});
+    let e = post(s.port, "/api/derive", &r, "a").json();
+    assert_eq!(e["ok"], false, "{e}");
+    let d = &e["diagnostics"][0];
+    assert_eq!((d["line"].as_u64(), d["column"].as_u64()), (Some(line as u64), Some(8)), "{e}");
+    assert_eq!(d["message"], "no body named `poles`");
+}
+
+#[test]
 fn requests_are_bounded() {
     let s = serve(&[]);
     let big = json!({"name": "x.toml", "text": "#".repeat(300 * 1024)}).to_string();

@@ -275,7 +275,7 @@ fn simulate_one(
         .with_sample_times(times)
         .solve(&tape, &u, 0.0, t_end, &x0)
         .map_err(|e| failure(format!("the simulation failed: {e}")))?;
-    let scene = eom_anim::Scene::defaults(&system).map_err(|e| failure(e.to_string()))?;
+    let scene = eom_anim::Scene::of(&system).map_err(|e| failure(e.to_string()))?;
     let numbers: Vec<f64> = parameters.iter().map(|p| p.1).collect();
     let frames = scene.frames(&numbers, &solution).map_err(|e| failure(e.to_string()))?;
     let run = Run {
