@@ -2,14 +2,15 @@
 //! the same code `eom codegen` writes, compiled into this crate (without the Jacobians,
 //! which `rhs` does not use), and a table of them that takes parameter values at run time.
 //!
-//! Chains of 1, 2, 4 and 8 uniform rods on either base always; 16, 32 and 64 only in
-//! optimized builds (`cargo bench`, `cargo xtask bench`), where their time is measured (in
-//! a debug build for the tests they would only lengthen the build); and two chains whose
-//! links have inertias of their own, for the property tests.
+//! Chains of 1, 2, 4 and 8 uniform rods on either base always, in absolute and in
+//! relative angles; 16, 32 and 64 (absolute angles) only in optimized builds (`cargo
+//! bench`, `cargo xtask bench`), where their time is measured (in a debug build for the
+//! tests they would only lengthen the build); and two chains whose links have inertias of
+//! their own, for the property tests.
 
 use std::fmt::Write;
 
-use eom_mech::chain::{Base, Link, chain_with};
+use eom_mech::chain::{Angles, Base, Link, chain_in};
 
 /// Chain sizes compiled in every build.
 const LINKS: [usize; 4] = [1, 2, 4, 8];
@@ -20,22 +21,26 @@ fn main() {
     let out = std::env::var("OUT_DIR").expect("OUT_DIR is set for build scripts");
     let optimized = std::env::var("PROFILE").is_ok_and(|p| p == "release");
     let opts = eom_codegen::Options { jacobians: false, ..eom_codegen::Options::default() };
-    let mut chains: Vec<(Base, Vec<Link>)> = Vec::new();
+    let mut chains: Vec<(Base, Angles, Vec<Link>)> = Vec::new();
     for base in [Base::Cart, Base::Wheel] {
         let sizes = LINKS.iter().chain(if optimized { &LINKS_OPTIMIZED[..] } else { &[] });
         for &links in sizes {
-            chains.push((base, vec![Link::default(); links]));
+            chains.push((base, Angles::Absolute, vec![Link::default(); links]));
+        }
+        for links in LINKS {
+            chains.push((base, Angles::Relative, vec![Link::default(); links]));
         }
     }
     let own = Link { inertia: Some(0.01), ..Link::default() };
-    chains.push((Base::Cart, vec![own; 3]));
-    chains.push((Base::Wheel, vec![own; 2]));
+    chains.push((Base::Cart, Angles::Absolute, vec![own; 3]));
+    chains.push((Base::Wheel, Angles::Absolute, vec![own; 2]));
+    chains.push((Base::Cart, Angles::Relative, vec![own; 3]));
 
     let mut text = String::new();
     let mut table = String::new();
-    for (base, links) in &chains {
+    for (base, angles, links) in &chains {
         let own_inertias = links.iter().any(|l| l.inertia.is_some());
-        let mut sys = chain_with(*base, links).expect("a chain");
+        let mut sys = chain_in(*base, *angles, links).expect("a chain");
         if own_inertias {
             sys.name = format!("{}_own_inertias", sys.name);
         }
@@ -74,7 +79,7 @@ fn main() {
         );
         let _ = writeln!(
             table,
-            "    Compiled {{ links: {links}, base: Base::{base:?}, own_inertias: {own_inertias}, parameters: &{names:?}, rhs: {module}_table::rhs, energy: {module}_table::energy, call: {module}_table::call }},",
+            "    Compiled {{ links: {links}, base: Base::{base:?}, angles: Angles::{angles:?}, own_inertias: {own_inertias}, parameters: &{names:?}, rhs: {module}_table::rhs, energy: {module}_table::energy, call: {module}_table::call }},",
             links = links.len(),
         );
     }

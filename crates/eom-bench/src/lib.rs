@@ -1,11 +1,12 @@
 //! # eom-bench: how eom scales
 //!
-//! The n-link pendulum chains of [`eom_mech::chain`] on a cart or a rolling wheel, measured
-//! stage by stage: the model file (as `eom model chain` prints it) loaded into a `System`,
-//! the Lagrange derivation to `Equations`, the generation of the Rust module, the
-//! operation count of its `rhs` after common-subexpression elimination, the time of one
-//! `rhs` call through the compiled tape and through compiled generated code (the sizes in
-//! [`compiled::LINKS`]), and the peak memory of a process that does all of it for one `n`.
+//! The n-link pendulum chains of [`eom_mech::chain`] on a cart or a rolling wheel, in
+//! absolute link angles or in relative joint angles ([`Angles`]), measured stage by stage:
+//! the model file (as `eom model chain` prints it) loaded into a `System`, the Lagrange
+//! derivation to `Equations`, the generation of the Rust module, the operation count of
+//! its `rhs` after common-subexpression elimination, the time of one `rhs` call through the
+//! compiled tape and through compiled generated code (the chains in [`compiled::COMPILED`]),
+//! and the peak memory of a process that does all of it for one `n`.
 //!
 //! `cargo xtask bench` prints the table, `cargo xtask bench-sympy` puts SymPy's
 //! `LagrangesMethod` next to it, and `cargo bench -p eom-bench` runs the same stages under
@@ -16,6 +17,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use eom_codegen::{Ops, Options};
 use eom_mech::Equations;
+pub use eom_mech::chain::Angles;
 use eom_mech::chain::Base;
 use eom_sim::Dynamics;
 
@@ -24,14 +26,27 @@ pub mod compiled;
 /// The chain sizes of the benchmark table.
 pub const SIZES: [usize; 7] = [1, 2, 4, 8, 16, 32, 64];
 
-/// The model file of the `links`-link chain on `base`, exactly as `eom model chain` prints.
+/// The model file of the `links`-link chain on `base` in absolute angles, exactly as
+/// `eom model chain` prints it.
 pub fn model_file(links: usize, base: Base) -> Result<String> {
-    Ok(eom_model::chain_file(links, base)?)
+    model_file_in(links, base, Angles::Absolute)
 }
 
-/// Loads the chain's model file and derives it: the input of every later stage.
+/// The model file of the chain with its angles measured as `angles` says, exactly as
+/// `eom model chain --angles absolute|relative` prints it.
+pub fn model_file_in(links: usize, base: Base, angles: Angles) -> Result<String> {
+    Ok(eom_model::chain_file_in(links, base, angles)?)
+}
+
+/// Loads the chain's model file (absolute angles) and derives it: the input of every later
+/// stage.
 pub fn derive(links: usize, base: Base) -> Result<Equations> {
-    let text = model_file(links, base)?;
+    derive_in(links, base, Angles::Absolute)
+}
+
+/// [`derive`] for the chain in the convention `angles`.
+pub fn derive_in(links: usize, base: Base, angles: Angles) -> Result<Equations> {
+    let text = model_file_in(links, base, angles)?;
     Ok(eom_model::derive_str(&text, "chain.toml", eom_mech::Method::Lagrange)?)
 }
 
@@ -47,6 +62,8 @@ pub struct Measurement {
     pub links: usize,
     /// The base.
     pub base: Base,
+    /// How the links' angles are measured (the coordinates of the model file).
+    pub angles: Angles,
     /// Generalized coordinates (`links + 1`).
     pub dof: usize,
     /// Printing the model file (building the `System` in code included).
@@ -125,15 +142,22 @@ pub fn time<T>(
     }
 }
 
-/// Measures every stage for one chain. `budget` bounds the repetitions of each stage (the
-/// fastest run counts); `jacobians` also times generation with the Jacobians.
-pub fn measure(links: usize, base: Base, budget: Duration, jacobians: bool) -> Result<Measurement> {
-    let (print, text) = time(budget, 100, || model_file(links, base))?;
+/// Measures every stage for one chain in the convention `angles`. `budget` bounds the
+/// repetitions of each stage (the fastest run counts); `jacobians` also times generation
+/// with the Jacobians.
+pub fn measure(
+    links: usize,
+    base: Base,
+    angles: Angles,
+    budget: Duration,
+    jacobians: bool,
+) -> Result<Measurement> {
+    let (print, text) = time(budget, 100, || model_file_in(links, base, angles))?;
     let (load, sys) = time(budget, 100, || {
         eom_model::load_str(&text, "chain.toml").map_err(|e| anyhow::anyhow!("{e}"))
     })?;
     let (lagrange, eq) = time(budget, 100, || Ok(eom_mech::lagrange(&sys)?))
-        .with_context(|| format!("deriving the {links}-link chain"))?;
+        .with_context(|| format!("deriving the {links}-link chain in {} angles", angles.name()))?;
     let (codegen, (source, stats)) =
         time(budget, 100, || Ok(eom_codegen::generate_with_stats(&eq, &options(false))?))?;
     let codegen_jac = if jacobians {
@@ -157,10 +181,11 @@ pub fn measure(links: usize, base: Base, budget: Duration, jacobians: bool) -> R
         .sum();
     let tape = eom_tape::TapeModel::new(&eq)?;
     let tape_rhs_ns = time_rhs(&tape, links);
-    let compiled_rhs_ns = compiled::rhs_ns(links, base);
+    let compiled_rhs_ns = compiled::rhs_ns(links, base, angles);
     Ok(Measurement {
         links,
         base,
+        angles,
         dof: n,
         print,
         load,
@@ -229,6 +254,7 @@ pub fn to_json(m: &Measurement) -> serde_json::Value {
     serde_json::json!({
         "links": m.links,
         "base": m.base.name(),
+        "angles": m.angles.name(),
         "dof": m.dof,
         "print": t(&m.print),
         "load": t(&m.load),

@@ -2,10 +2,14 @@
 //! own. `cargo xtask bench` runs it once per size and prints the table.
 //!
 //! ```text
-//! eom-bench one LINKS [cart|wheel] [--budget SECONDS] [--jacobians]   # one JSON line
-//! eom-bench model LINKS [cart|wheel]                                   # the model file
-//! eom-bench step RTOL                                                  # seconds per solve
+//! eom-bench one LINKS [cart|wheel] [--angles absolute|relative] [--budget SECONDS] [--jacobians]
+//! eom-bench model LINKS [cart|wheel] [--angles absolute|relative]   # the model file
+//! eom-bench step RTOL                                                # seconds per solve
 //! ```
+//!
+//! `one` prints one JSON line. `--angles` says how the chain's links are measured: each
+//! from the upward vertical (`absolute`, the default) or from the link below it
+//! (`relative`), as `eom model chain --angles` writes the model file.
 //!
 //! `step` is the paper's 2 s step response of wheel_rod (T = 1 N m from rest) by the
 //! checked-in generated code and DOPRI5 at `rtol` (`atol = rtol/100`), the best of five
@@ -15,7 +19,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use anyhow::{Context, Result, bail};
-use eom_mech::chain::Base;
+use eom_mech::chain::{Angles, Base};
 
 fn main() -> ExitCode {
     match run() {
@@ -36,7 +40,9 @@ fn run() -> Result<()> {
     }
     let links: usize = args
         .get(1)
-        .context("usage: eom-bench one|model LINKS [cart|wheel] [--budget S] [--jacobians]")?
+        .context(
+            "usage: eom-bench one|model LINKS [cart|wheel] [--angles absolute|relative] [--budget S] [--jacobians]",
+        )?
         .parse()
         .context("LINKS is a number")?;
     let base = match args.get(2).filter(|a| !a.starts_with("--")) {
@@ -47,15 +53,28 @@ fn run() -> Result<()> {
         Some(k) => args.get(k + 1).context("--budget SECONDS")?.parse::<f64>()?,
         None => 1.0,
     };
+    let angles = match args.iter().position(|a| a == "--angles") {
+        Some(k) => {
+            let name = args.get(k + 1).context("--angles absolute|relative")?;
+            Angles::from_name(name)
+                .with_context(|| format!("--angles is `absolute` or `relative`, not `{name}`"))?
+        }
+        None => Angles::Absolute,
+    };
     let jacobians = args.iter().any(|a| a == "--jacobians");
     match args[0].as_str() {
         "one" => {
-            let mut m =
-                eom_bench::measure(links, base, Duration::from_secs_f64(budget), jacobians)?;
+            let mut m = eom_bench::measure(
+                links,
+                base,
+                angles,
+                Duration::from_secs_f64(budget),
+                jacobians,
+            )?;
             m.peak_kib = eom_bench::peak_kib();
             println!("{}", eom_bench::to_json(&m));
         }
-        "model" => print!("{}", eom_bench::model_file(links, base)?),
+        "model" => print!("{}", eom_bench::model_file_in(links, base, angles)?),
         other => bail!("unknown command `{other}`"),
     }
     Ok(())

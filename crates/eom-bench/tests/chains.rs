@@ -2,10 +2,11 @@
 //! same equations, and the generated code, compiled, computes what the tape computes.
 
 use eom_bench::compiled;
-use eom_mech::chain::{Base, chain};
+use eom_mech::chain::{Angles, Base, Link, chain, chain_in};
 use eom_sim::Dynamics;
 
 const BASES: [Base; 2] = [Base::Cart, Base::Wheel];
+const ANGLES: [Angles; 2] = [Angles::Absolute, Angles::Relative];
 
 fn texts(eq: &eom_mech::Equations) -> Vec<String> {
     let ex = &eq.system.exprs;
@@ -19,13 +20,21 @@ fn texts(eq: &eom_mech::Equations) -> Vec<String> {
 #[test]
 fn the_model_file_and_the_system_in_code_agree() {
     for base in BASES {
-        for links in 1..=4 {
-            let from_code = eom_mech::lagrange(&chain(links, base).unwrap()).unwrap();
-            let text = eom_model::chain_file(links, base).unwrap();
-            let sys = eom_model::load_str(&text, "chain.toml").unwrap_or_else(|e| panic!("{e}"));
-            let from_file = eom_mech::lagrange(&sys).unwrap();
-            assert_eq!(texts(&from_code), texts(&from_file), "{links} links on a {base:?}");
-            assert_eq!(from_file.dof(), links + 1);
+        for angles in ANGLES {
+            for links in 1..=4 {
+                let sys = chain_in(base, angles, &vec![Link::default(); links]).unwrap();
+                let from_code = eom_mech::lagrange(&sys).unwrap();
+                let text = eom_model::chain_file_in(links, base, angles).unwrap();
+                let sys =
+                    eom_model::load_str(&text, "chain.toml").unwrap_or_else(|e| panic!("{e}"));
+                let from_file = eom_mech::lagrange(&sys).unwrap();
+                assert_eq!(
+                    texts(&from_code),
+                    texts(&from_file),
+                    "{links} links on a {base:?}, {angles:?}"
+                );
+                assert_eq!(from_file.dof(), links + 1);
+            }
         }
     }
 }
@@ -43,21 +52,26 @@ fn a_wheel_chain_has_the_rolling_wheel_of_wheel_rod() {
 #[test]
 fn compiled_generated_code_computes_what_the_tape_computes() {
     for base in BASES {
-        for links in compiled::LINKS {
-            let eq = eom_bench::derive(links, base).unwrap();
-            let tape = eom_tape::TapeModel::new(&eq).unwrap();
-            for k in 0..4 {
-                let x: Vec<f64> = eom_bench::sample_state(links)
-                    .iter()
-                    .map(|v| v * (1.0 + 3.0 * k as f64))
-                    .collect();
-                let u = [0.3 - 0.2 * k as f64];
-                let mut expected = vec![0.0; x.len()];
-                tape.rhs(0.0, &x, &u, &mut expected);
-                let got = compiled::rhs(links, base, &x, &u).expect("compiled in");
-                for (i, (a, b)) in got.iter().zip(&expected).enumerate() {
-                    let scale = 1.0 + b.abs();
-                    assert!((a - b).abs() <= 1e-9 * scale, "{links} {base:?} x'[{i}]: {a} vs {b}");
+        for angles in ANGLES {
+            for links in compiled::LINKS {
+                let eq = eom_bench::derive_in(links, base, angles).unwrap();
+                let tape = eom_tape::TapeModel::new(&eq).unwrap();
+                for k in 0..4 {
+                    let x: Vec<f64> = eom_bench::sample_state(links)
+                        .iter()
+                        .map(|v| v * (1.0 + 3.0 * k as f64))
+                        .collect();
+                    let u = [0.3 - 0.2 * k as f64];
+                    let mut expected = vec![0.0; x.len()];
+                    tape.rhs(0.0, &x, &u, &mut expected);
+                    let got = compiled::rhs(links, base, angles, &x, &u).expect("compiled in");
+                    for (i, (a, b)) in got.iter().zip(&expected).enumerate() {
+                        let scale = 1.0 + b.abs();
+                        assert!(
+                            (a - b).abs() <= 1e-9 * scale,
+                            "{links} {base:?} {angles:?} x'[{i}]: {a} vs {b}"
+                        );
+                    }
                 }
             }
         }

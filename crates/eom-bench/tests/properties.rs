@@ -9,7 +9,7 @@
 //!   random parameter values and states.
 
 use eom_bench::compiled::{COMPILED, Compiled};
-use eom_mech::chain::{Base, Link, chain_with};
+use eom_mech::chain::{Base, Link, chain_in, chain_with};
 use eom_sim::{Constant, Dopri5, Dynamics};
 use eom_sym::Method;
 use proptest::prelude::*;
@@ -118,7 +118,7 @@ proptest! {
         let c = small[which % small.len()];
         let p: Vec<f64> = c.parameters.iter().zip(&units).map(|(n, &u)| value(n, u)).collect();
         let link = Link { inertia: c.own_inertias.then_some(0.0), ..Link::default() };
-        let eq = eom_mech::lagrange(&chain_with(c.base, &vec![link; c.links]).unwrap()).unwrap();
+        let eq = eom_mech::lagrange(&chain_in(c.base, c.angles, &vec![link; c.links]).unwrap()).unwrap();
         let mut tape = eom_tape::TapeModel::new(&eq).unwrap();
         for (name, &v) in c.parameters.iter().zip(&p) {
             tape.set_parameter(name, v).unwrap();
