@@ -6,10 +6,14 @@
 //!   a sampling);
 //! - without input the energy `K + Π` stays constant along a simulated trajectory;
 //! - the generated code, compiled, computes the `rhs` and the energy the tape computes, at
-//!   random parameter values and states.
+//!   random parameter values and states;
+//! - the chain in relative joint angles `q` is the chain in absolute angles `θ = J q` (`J`
+//!   lower triangular, all ones): at random states `M_rel(q) = Jᵀ M_abs(J q) J`,
+//!   `F_rel = Jᵀ F_abs` and the energies agree.
 
 use eom_bench::compiled::{COMPILED, Compiled};
-use eom_mech::chain::{Base, Link, chain_in, chain_with};
+use eom_mech::Equations;
+use eom_mech::chain::{Angles, Base, Link, chain_in, chain_with};
 use eom_sim::{Constant, Dopri5, Dynamics};
 use eom_sym::Method;
 use proptest::prelude::*;
@@ -40,7 +44,12 @@ fn value(name: &str, unit: f64) -> f64 {
 /// A chain whose base parameters and gravity take values from `units` (the links keep
 /// the values of their `Link`).
 fn random_chain(base: Base, links: &[Link], units: &[f64]) -> eom_mech::System {
-    let mut sys = chain_with(base, links).expect("a chain");
+    random_chain_in(base, Angles::Absolute, links, units)
+}
+
+/// [`random_chain`] with its angles measured as `angles` says.
+fn random_chain_in(base: Base, angles: Angles, links: &[Link], units: &[f64]) -> eom_mech::System {
+    let mut sys = chain_in(base, angles, links).expect("a chain");
     for (p, &u) in sys.parameters.iter_mut().zip(units) {
         let name = p.quantity.name.as_str();
         let link_value = ["m_", "l_", "Theta_"]
@@ -51,6 +60,25 @@ fn random_chain(base: Base, links: &[Link], units: &[f64]) -> eom_mech::System {
         }
     }
     sys
+}
+
+/// `M`, `F`, `K` and `Π` of `eq` evaluated at the state `x` (coordinates, then speeds) and
+/// the inputs `u`, with the model's parameter values.
+fn evaluate(eq: &Equations, x: &[f64], u: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>, f64, f64) {
+    let sys = &eq.system;
+    let mut known: Vec<(eom_sym::Symbol, f64)> =
+        eq.state.symbols().into_iter().zip(x.iter().copied()).collect();
+    known.extend(eq.inputs().into_iter().zip(u.iter().copied()));
+    known.extend(sys.parameters.iter().map(|p| (p.quantity.symbol, p.value)));
+    let n = eq.dof();
+    let mut roots: Vec<eom_sym::Id> = eq.mass_matrix.iter().flatten().copied().collect();
+    roots.extend(&eq.forcing);
+    roots.push(eq.kinetic_energy);
+    roots.push(eq.potential_energy);
+    let value = |s: eom_sym::Symbol| known.iter().find(|(k, _)| *k == s).map(|(_, v)| *v);
+    let v = sys.exprs.eval_many(&roots, &value).expect("evaluates");
+    let m = v[..n * n].chunks(n).map(<[f64]>::to_vec).collect();
+    (m, v[n * n..n * n + n].to_vec(), v[n * n + n], v[n * n + n + 1])
 }
 
 proptest! {
@@ -134,5 +162,59 @@ proptest! {
         }
         let (e, f) = ((c.energy)(&p, x).unwrap(), tape.energy(x));
         prop_assert!((e - f).abs() <= 1e-10 * (1.0 + f.abs()), "energy {e} vs {f}");
+    }
+
+    /// The chain in relative angles `q_i` and the chain in absolute angles
+    /// `theta_i = q_1 + … + q_i` of the same random links, base and gravity are one system:
+    /// with `J` the Jacobian of `(x, theta)` by `(x, q)` (1 for `x`, below it the
+    /// lower-triangular matrix of ones), `M_rel = Jᵀ M_abs J`, `F_rel = Jᵀ F_abs` and the
+    /// energies are equal, at random states, rates and inputs (numerically; the relative
+    /// chain's `M` and `F` are in the working form, not canonical).
+    #[test]
+    fn relative_angles_are_a_change_of_coordinates(
+        base in base(),
+        links in prop::collection::vec(link(), 1..=4),
+        units in prop::collection::vec(0.0f64..1.0, 4),
+        angles in prop::collection::vec(-3.0f64..3.0, 5),
+        rates in prop::collection::vec(-2.0f64..2.0, 5),
+        input in -5.0f64..5.0,
+    ) {
+        let rel = eom_mech::lagrange(&random_chain_in(base, Angles::Relative, &links, &units)).unwrap();
+        let abs = eom_mech::lagrange(&random_chain_in(base, Angles::Absolute, &links, &units)).unwrap();
+        let n = rel.dof();
+        prop_assert_eq!(n, abs.dof());
+        // J[k][i] = ∂(x, theta)_k / ∂(x, q)_i.
+        let j = |k: usize, i: usize| -> f64 {
+            if k == i || (i >= 1 && k > i) { 1.0 } else { 0.0 }
+        };
+        let x_rel: Vec<f64> = angles[..n].iter().chain(&rates[..n]).copied().collect();
+        let mut x_abs = vec![0.0; 2 * n];
+        for k in 0..n {
+            for i in 0..n {
+                x_abs[k] += j(k, i) * x_rel[i];
+                x_abs[n + k] += j(k, i) * x_rel[n + i];
+            }
+        }
+        let u = [input];
+        let (m_rel, f_rel, k_rel, p_rel) = evaluate(&rel, &x_rel, &u);
+        let (m_abs, f_abs, k_abs, p_abs) = evaluate(&abs, &x_abs, &u);
+        let scale_m = 1.0 + m_abs.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+        let scale_f = 1.0 + f_abs.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for (a, (m_row, f)) in m_rel.iter().zip(&f_rel).enumerate() {
+            for (b, &got) in m_row.iter().enumerate() {
+                // (Jᵀ M_abs J)[a][b]
+                let want: f64 = m_abs
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(k, row)| row.iter().enumerate().map(move |(l, m)| (k, l, m)))
+                    .map(|(k, l, m)| j(k, a) * m * j(l, b))
+                    .sum();
+                prop_assert!((got - want).abs() <= 1e-9 * scale_m, "M[{a}][{b}]: {got} vs {want}");
+            }
+            let want: f64 = f_abs.iter().enumerate().map(|(k, f)| j(k, a) * f).sum();
+            prop_assert!((f - want).abs() <= 1e-9 * scale_f, "F[{a}]: {f} vs {want}");
+        }
+        prop_assert!((k_rel - k_abs).abs() <= 1e-9 * (1.0 + k_abs.abs()), "K: {k_rel} vs {k_abs}");
+        prop_assert!((p_rel - p_abs).abs() <= 1e-9 * (1.0 + p_abs.abs()), "Π: {p_rel} vs {p_abs}");
     }
 }
