@@ -1,10 +1,17 @@
 //! `cargo xtask bench`: how eom scales on the n-link chains of `eom model chain`, one
-//! process per size (`eom-bench one`, release build) so that each peak memory is its own,
-//! printed as a Markdown table with the fitted growth exponent and the machine.
+//! process per size and convention (`eom-bench one`, release build) so that each peak
+//! memory is its own, printed as Markdown tables with the fitted growth exponents and the
+//! machine.
 //!
 //! ```text
-//! cargo xtask bench [--base cart|wheel] [--sizes 1,2,4,8,16,32,64] [--budget SECONDS] [--jacobians]
+//! cargo xtask bench [--base cart|wheel] [--angles absolute|relative|both]
+//!                   [--sizes 1,2,4,8,16,32,64] [--budget SECONDS] [--jacobians]
 //! ```
+//!
+//! `--angles both` (the default) measures the chain in absolute angles and in relative
+//! joint angles at each size in turn, so that the load of a shared machine falls on both
+//! alike, and prints them side by side with the ratio relative / absolute of derive +
+//! codegen; `--angles absolute` or `relative` prints one convention's table.
 //!
 //! Times are wall clock and CPU time of the measuring thread (on a shared machine other
 //! processes take turns on the cores; the CPU time does not count their turns).
@@ -18,6 +25,9 @@ use serde_json::Value;
 /// The sizes of the table.
 pub const SIZES: [usize; 7] = [1, 2, 4, 8, 16, 32, 64];
 
+/// The conventions of angles measured, by their names on the command line.
+pub const ANGLES: [&str; 2] = ["absolute", "relative"];
+
 /// Options shared by `bench` and `bench-sympy`.
 #[derive(Debug, Clone)]
 pub struct BenchArgs {
@@ -29,10 +39,22 @@ pub struct BenchArgs {
     pub budget: f64,
     /// Also time code generation with the Jacobians.
     pub jacobians: bool,
+    /// The conventions of angles measured: `absolute`, `relative`, or both in that order.
+    pub angles: Vec<&'static str>,
 }
 
 impl BenchArgs {
-    /// Parses `--base`, `--sizes`, `--budget` from `args`.
+    /// `--angles both` (or no `--angles`).
+    pub fn both(&self) -> bool {
+        self.angles.len() > 1
+    }
+
+    /// What `--angles` was, as the command line says it.
+    pub fn angles_name(&self) -> &'static str {
+        if self.both() { "both" } else { self.angles[0] }
+    }
+
+    /// Parses `--base`, `--angles`, `--sizes`, `--budget`, `--jacobians` from `args`.
     pub fn parse(args: &[String]) -> Result<BenchArgs> {
         let value = |flag: &str| -> Option<&String> {
             args.iter().position(|a| a == flag).and_then(|k| args.get(k + 1))
@@ -41,6 +63,12 @@ impl BenchArgs {
         if base != "cart" && base != "wheel" {
             bail!("--base is `cart` or `wheel`, not `{base}`");
         }
+        let angles = match value("--angles").map(String::as_str) {
+            None | Some("both") => ANGLES.to_vec(),
+            Some("absolute") => vec![ANGLES[0]],
+            Some("relative") => vec![ANGLES[1]],
+            Some(other) => bail!("--angles is `absolute`, `relative` or `both`, not `{other}`"),
+        };
         let sizes = match value("--sizes") {
             Some(list) => list
                 .split(',')
@@ -55,7 +83,13 @@ impl BenchArgs {
             Some(b) => b.parse::<f64>().context("--budget SECONDS")?,
             None => 1.0,
         };
-        Ok(BenchArgs { base, sizes, budget, jacobians: args.iter().any(|a| a == "--jacobians") })
+        Ok(BenchArgs {
+            base,
+            sizes,
+            budget,
+            jacobians: args.iter().any(|a| a == "--jacobians"),
+            angles,
+        })
     }
 }
 
@@ -77,20 +111,40 @@ pub fn build_bench(root: &Path) -> Result<PathBuf> {
     Ok(target.join("release").join("eom-bench"))
 }
 
-/// One size measured by `eom-bench one` in its own process.
-pub fn measure(bin: &Path, links: usize, args: &BenchArgs) -> Result<Value> {
+/// One size in one convention of angles measured by `eom-bench one` in its own process.
+pub fn measure(bin: &Path, links: usize, angles: &str, args: &BenchArgs) -> Result<Value> {
     let mut cmd = Command::new(bin);
-    cmd.args(["one", &links.to_string(), &args.base, "--budget", &args.budget.to_string()]);
+    cmd.args(["one", &links.to_string(), &args.base, "--angles", angles]);
+    cmd.args(["--budget", &args.budget.to_string()]);
     if args.jacobians {
         cmd.arg("--jacobians");
     }
     let out = cmd.output().with_context(|| format!("running {}", bin.display()))?;
     if !out.status.success() {
-        bail!("eom-bench one {links}: {}", String::from_utf8_lossy(&out.stderr).trim());
+        bail!(
+            "eom-bench one {links} --angles {angles}: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        );
     }
     let line = String::from_utf8_lossy(&out.stdout);
     serde_json::from_str(line.trim())
-        .with_context(|| format!("eom-bench one {links} printed `{line}`"))
+        .with_context(|| format!("eom-bench one {links} --angles {angles} printed `{line}`"))
+}
+
+/// Every size in every convention of `args`, measured in turn: at each size the
+/// conventions one after the other (so that a slow spell of a shared machine falls on
+/// both), `rows[size][convention]`.
+pub fn measure_all(bin: &Path, args: &BenchArgs) -> Result<Vec<Vec<Value>>> {
+    let mut rows = Vec::new();
+    for &n in &args.sizes {
+        let mut row = Vec::new();
+        for angles in &args.angles {
+            eprintln!("n = {n}, {angles} angles…");
+            row.push(measure(bin, n, angles, args)?);
+        }
+        rows.push(row);
+    }
+    Ok(rows)
 }
 
 /// A field of a measurement as a number.
@@ -193,22 +247,65 @@ fn today() -> String {
     format!("{y:04}-{m:02}-{d:02}")
 }
 
+/// Model file → `Equations` → module (without the Jacobians), `(wall, cpu)`.
+pub fn derive_codegen_time(v: &Value) -> (f64, f64) {
+    let derive = derive_time(v);
+    let codegen = timing(v, "codegen");
+    (derive.0 + codegen.0, derive.1 + codegen.1)
+}
+
+/// Peak memory as text.
+fn megabytes(v: &Value) -> String {
+    format!("{:.0} MB", num(v, "peak_kib") / 1024.0)
+}
+
 /// `cargo xtask bench`.
 pub fn run(root: &Path, args: &[String]) -> Result<()> {
     let args = BenchArgs::parse(args)?;
     let bin = build_bench(root)?;
     let header = machine();
-    let mut rows = Vec::new();
-    for &n in &args.sizes {
-        eprintln!("n = {n}…");
-        rows.push(measure(&bin, n, &args)?);
-    }
+    let rows = measure_all(&bin, &args)?;
     println!(
-        "`cargo xtask bench --base {}{}` — {header}; times are wall clock / CPU, the fastest of repeated runs within {} s per stage, each size in its own process.\n",
+        "`cargo xtask bench --base {} --angles {}{}` — {header}; times are wall clock / CPU, the fastest of repeated runs within {} s per stage, each size and convention in its own process.\n",
         args.base,
+        args.angles_name(),
         if args.jacobians { " --jacobians" } else { "" },
         args.budget
     );
+    if args.both() {
+        side_by_side(&args, &rows);
+    } else {
+        one_convention(&args, rows.iter().map(|r| &r[0]));
+    }
+    Ok(())
+}
+
+/// The fitted exponents of one convention's rows (over n ≥ 8), as a sentence's middle:
+/// `derive + codegen p = … (CPU; wall clock …), derive p = …, codegen p = …`.
+fn exponents<'a>(rows: impl Iterator<Item = &'a Value>) -> String {
+    let (mut fit, mut fit_wall, mut fit_derive, mut fit_codegen) = (vec![], vec![], vec![], vec![]);
+    for v in rows {
+        let n = num(v, "links");
+        if n >= 8.0 {
+            let total = derive_codegen_time(v);
+            fit.push((n, total.1));
+            fit_wall.push((n, total.0));
+            fit_derive.push((n, derive_time(v).1));
+            fit_codegen.push((n, timing(v, "codegen").1));
+        }
+    }
+    let show = |p: Option<f64>| p.map_or("—".into(), |p| format!("{p:.2}"));
+    format!(
+        "derive + codegen p = {} (CPU; wall clock {}), derive p = {}, codegen p = {}",
+        show(exponent(&fit)),
+        show(exponent(&fit_wall)),
+        show(exponent(&fit_derive)),
+        show(exponent(&fit_codegen))
+    )
+}
+
+/// One convention's table, as it has always been printed.
+fn one_convention<'a>(args: &BenchArgs, rows: impl Iterator<Item = &'a Value> + Clone) {
     let jac = if args.jacobians { " codegen with Jacobians |" } else { "" };
     println!(
         "| links | dof | derive (file → Equations) | codegen |{jac} derive + codegen | rhs ops after CSE | rhs, tape | rhs, compiled | peak memory |"
@@ -217,43 +314,199 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         "|---:|---:|---:|---:|{}---:|---:|---:|---:|---:|",
         if args.jacobians { "---:|" } else { "" }
     );
-    let (mut fit, mut fit_wall, mut fit_derive, mut fit_codegen) = (vec![], vec![], vec![], vec![]);
-    for v in &rows {
-        let n = num(v, "links");
-        let derive = derive_time(v);
-        let codegen = timing(v, "codegen");
-        let total = (derive.0 + codegen.0, derive.1 + codegen.1);
-        if n >= 8.0 {
-            fit.push((n, total.1));
-            fit_wall.push((n, total.0));
-            fit_derive.push((n, derive.1));
-            fit_codegen.push((n, codegen.1));
-        }
+    for v in rows.clone() {
         let jac = if args.jacobians {
             format!(" {} |", both(timing(v, "codegen_jacobians")))
         } else {
             String::new()
         };
         println!(
-            "| {} | {} | {} | {} |{jac} {} | {} | {} | {} | {:.0} MB |",
-            n,
+            "| {} | {} | {} | {} |{jac} {} | {} | {} | {} | {} |",
+            num(v, "links"),
             num(v, "dof"),
-            both(derive),
-            both(codegen),
-            both(total),
+            both(derive_time(v)),
+            both(timing(v, "codegen")),
+            both(derive_codegen_time(v)),
             v["rhs_ops"]["total"],
             nanos(v["tape_rhs_ns"].as_f64()),
             nanos(v["compiled_rhs_ns"].as_f64()),
-            num(v, "peak_kib") / 1024.0,
+            megabytes(v),
         );
     }
-    let show = |p: Option<f64>| p.map_or("—".into(), |p| format!("{p:.2}"));
     println!(
-        "\nFitted growth exponent over n ≥ 8 (time ∝ nᵖ, least squares in log–log): derive + codegen p = {} (CPU; wall clock {}), derive p = {}, codegen p = {}.",
-        show(exponent(&fit)),
-        show(exponent(&fit_wall)),
-        show(exponent(&fit_derive)),
-        show(exponent(&fit_codegen))
+        "\nFitted growth exponent over n ≥ 8 (time ∝ nᵖ, least squares in log–log): {}.",
+        exponents(rows)
     );
-    Ok(())
+}
+
+/// `a / b` of wall clock and of CPU time, as text: `1.23 / 1.19`.
+fn ratio(a: (f64, f64), b: (f64, f64)) -> String {
+    format!("{:.2} / {:.2}", a.0 / b.0, a.1 / b.1)
+}
+
+/// Both conventions side by side: the symbolic stages with the ratio relative / absolute,
+/// then evaluation and memory, then the exponents and the issue's targets.
+fn side_by_side(args: &BenchArgs, rows: &[Vec<Value>]) {
+    let jac = if args.jacobians {
+        " codegen with Jacobians, absolute | codegen with Jacobians, relative |"
+    } else {
+        ""
+    };
+    println!(
+        "| links | dof | derive, absolute | derive, relative | codegen, absolute | codegen, relative |{jac} derive + codegen, absolute | derive + codegen, relative | relative / absolute (derive + codegen) | rhs ops after CSE, absolute | rhs ops after CSE, relative |"
+    );
+    println!(
+        "|---:|---:|---:|---:|---:|---:|{}---:|---:|---:|---:|---:|",
+        if args.jacobians { "---:|---:|" } else { "" }
+    );
+    for row in rows {
+        let (a, r) = (&row[0], &row[1]);
+        let jac = if args.jacobians {
+            format!(
+                " {} | {} |",
+                both(timing(a, "codegen_jacobians")),
+                both(timing(r, "codegen_jacobians"))
+            )
+        } else {
+            String::new()
+        };
+        println!(
+            "| {} | {} | {} | {} | {} | {} |{jac} {} | {} | {} | {} | {} |",
+            num(a, "links"),
+            num(a, "dof"),
+            both(derive_time(a)),
+            both(derive_time(r)),
+            both(timing(a, "codegen")),
+            both(timing(r, "codegen")),
+            both(derive_codegen_time(a)),
+            both(derive_codegen_time(r)),
+            ratio(derive_codegen_time(r), derive_codegen_time(a)),
+            a["rhs_ops"]["total"],
+            r["rhs_ops"]["total"],
+        );
+    }
+    println!();
+    println!(
+        "| links | rhs, tape, absolute | rhs, tape, relative | rhs, compiled, absolute | rhs, compiled, relative | peak memory, absolute | peak memory, relative |"
+    );
+    println!("|---:|---:|---:|---:|---:|---:|---:|");
+    for row in rows {
+        let (a, r) = (&row[0], &row[1]);
+        println!(
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            num(a, "links"),
+            nanos(a["tape_rhs_ns"].as_f64()),
+            nanos(r["tape_rhs_ns"].as_f64()),
+            nanos(a["compiled_rhs_ns"].as_f64()),
+            nanos(r["compiled_rhs_ns"].as_f64()),
+            megabytes(a),
+            megabytes(r),
+        );
+    }
+    println!(
+        "\nFitted growth exponents over n ≥ 8 (time ∝ nᵖ, least squares in log–log): absolute angles {}; relative angles {}.",
+        exponents(rows.iter().map(|r| &r[0])),
+        exponents(rows.iter().map(|r| &r[1]))
+    );
+    println!("\n{}", targets(rows));
+}
+
+/// The targets of issue 15, checked on the rows: relative chains within 2× of absolute
+/// chains in derive + codegen at every size, and 64 relative links in under 2 s.
+fn targets(rows: &[Vec<Value>]) -> String {
+    let ratios: Vec<(f64, f64, f64)> = rows
+        .iter()
+        .map(|row| {
+            let (a, r) = (derive_codegen_time(&row[0]), derive_codegen_time(&row[1]));
+            (num(&row[0], "links"), r.0 / a.0, r.1 / a.1)
+        })
+        .collect();
+    let worst = |pick: fn(&(f64, f64, f64)) -> f64| {
+        ratios.iter().copied().max_by(|x, y| pick(x).total_cmp(&pick(y)))
+    };
+    let mut out = String::new();
+    if let (Some(w), Some(c)) = (worst(|t| t.1), worst(|t| t.2)) {
+        let over: Vec<String> = ratios
+            .iter()
+            .filter(|t| t.1 > 2.0 || t.2 > 2.0)
+            .map(|t| format!("n = {} ({:.2} / {:.2})", t.0, t.1, t.2))
+            .collect();
+        out.push_str(&format!(
+            "Relative / absolute, derive + codegen: at most {:.2} in wall clock (n = {}), {:.2} in CPU time (n = {}); within 2× at every n: {}.",
+            w.1,
+            w.0,
+            c.2,
+            c.0,
+            if over.is_empty() { "yes".to_string() } else { format!("no, at {}", over.join(", ")) }
+        ));
+    }
+    if let Some(row) = rows.iter().find(|row| num(&row[1], "links") == 64.0) {
+        let t = derive_codegen_time(&row[1]);
+        out.push_str(&format!(
+            " 64 relative links derived and generated in {} wall clock, {} CPU: under 2 s: {}.",
+            secs(t.0),
+            secs(t.1),
+            if t.0 < 2.0 { "yes" } else { "no" }
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(list: &[&str]) -> Vec<String> {
+        list.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn angles_default_to_both_in_order() {
+        let a = BenchArgs::parse(&args(&["--sizes", "1,2"])).unwrap();
+        assert_eq!(a.angles, ["absolute", "relative"]);
+        assert_eq!(a.angles_name(), "both");
+        let a = BenchArgs::parse(&args(&["--angles", "relative"])).unwrap();
+        assert_eq!(a.angles, ["relative"]);
+        assert!(!a.both());
+        assert_eq!(
+            BenchArgs::parse(&args(&["--angles", "absolute"])).unwrap().angles,
+            ["absolute"]
+        );
+        let e = BenchArgs::parse(&args(&["--angles", "joint"])).unwrap_err().to_string();
+        assert!(e.contains("`absolute`, `relative` or `both`"), "{e}");
+    }
+
+    fn row(links: f64, derive: f64, codegen: f64) -> Value {
+        let t = |s: f64| serde_json::json!({"wall": s, "cpu": s});
+        serde_json::json!({
+            "links": links,
+            "load": t(0.0),
+            "lagrange": t(derive),
+            "codegen": t(codegen),
+        })
+    }
+
+    #[test]
+    fn the_targets_are_read_off_the_rows() {
+        let rows = vec![
+            vec![row(8.0, 0.004, 0.01), row(8.0, 0.006, 0.01)],
+            vec![row(64.0, 0.5, 0.5), row(64.0, 1.2, 0.9)],
+        ];
+        let t = targets(&rows);
+        assert!(t.contains("at most 2.10 in wall clock (n = 64)"), "{t}");
+        assert!(t.contains("within 2× at every n: no, at n = 64 (2.10 / 2.10)"), "{t}");
+        assert!(t.contains("64 relative links derived and generated in 2.10 s"), "{t}");
+        assert!(t.contains("under 2 s: no"), "{t}");
+        let rows = vec![vec![row(64.0, 1.0, 0.5), row(64.0, 1.0, 0.7)]];
+        let t = targets(&rows);
+        assert!(t.contains("within 2× at every n: yes"), "{t}");
+        assert!(t.contains("under 2 s: yes"), "{t}");
+    }
+
+    #[test]
+    fn exponent_of_a_power_law() {
+        let pts: Vec<(f64, f64)> =
+            [8.0, 16.0, 32.0].iter().map(|&n: &f64| (n, 3.0 * n.powi(2))).collect();
+        assert!((exponent(&pts).unwrap() - 2.0).abs() < 1e-12);
+    }
 }

@@ -4,7 +4,8 @@
 //!   the checked-in crate `crates/eom-models`.
 //! - `cargo xtask codegen --check` fails when a checked-in file is stale (the same check
 //!   runs in `cargo test`, see `crates/eom-models/tests/fresh.rs`).
-//! - `cargo xtask bench` prints how eom scales on n-link chains (`bench.rs`).
+//! - `cargo xtask bench` prints how eom scales on n-link chains, in absolute and in relative
+//!   angles side by side (`bench.rs`).
 //! - `cargo xtask bench-sympy` puts SymPy's `LagrangesMethod` next to it (`sympy.rs`).
 //! - `cargo xtask bench-scipy` times the paper's step response by eom and by SciPy's
 //!   `solve_ivp` side by side (`scipy.rs`).
@@ -27,9 +28,11 @@ fn main() -> ExitCode {
         Some("bench-scipy") => scipy::run(&root()),
         _ => {
             eprintln!("usage: cargo xtask codegen [--check]");
-            eprintln!("       cargo xtask bench [--base cart|wheel] [--sizes 1,2,4] [--budget S]");
             eprintln!(
-                "       cargo xtask bench-sympy [--base cart|wheel] [--sizes 1,2,4] [--timeout S]"
+                "       cargo xtask bench [--base cart|wheel] [--angles absolute|relative|both] [--sizes 1,2,4] [--budget S] [--jacobians]"
+            );
+            eprintln!(
+                "       cargo xtask bench-sympy [--base cart|wheel] [--angles absolute|relative|both] [--sizes 1,2,4] [--timeout S]"
             );
             eprintln!("       cargo xtask bench-scipy");
             return ExitCode::from(2);

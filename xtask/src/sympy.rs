@@ -113,7 +113,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     let mut gave_up: Option<usize> = None;
     for &n in &bench.sizes {
         eprintln!("n = {n}: eom…");
-        let ours = measure(&bin, n, &bench)?;
+        let ours = measure(&bin, n, "absolute", &bench)?;
         let theirs = match gave_up {
             Some(_) => Outcome::TimedOut,
             None => {
