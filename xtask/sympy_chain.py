@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """SymPy's LagrangesMethod on the chains of `eom model chain`, for `cargo xtask bench-sympy`.
 
-    python3 xtask/sympy_chain.py LINKS cart|wheel
+    python3 xtask/sympy_chain.py LINKS cart|wheel [absolute|relative]
 
 The chain is written exactly as eom's (crates/eom-mech/src/chain.rs): the base at (x, 0)
 -- a cart (a particle of mass m_c driven by a horizontal force F), or a wheel (mass m_w,
@@ -10,6 +10,11 @@ on the wheel) -- and n uniform rods, link i of mass m_i, length l_i and inertia
 m_i l_i^2/12 about its centre, at the absolute angle theta_i from the upward vertical,
 counter-clockwise positive: link i runs from the end of link i-1 along
 [-sin theta_i, cos theta_i]. Gravity is -g along y.
+
+In relative angles (`eom model chain --angles relative`) the coordinates are q_i, link i's
+angle relative to link i-1 (link 1's from the upward vertical), and link i's frame is
+oriented by its absolute angle a_i = q_1 + ... + q_i, written as that sum, just as eom's
+model file defines a_i.
 
 Prints one JSON line as soon as the derivation is done ("derive_s": bodies, Lagrangian,
 LagrangesMethod.form_lagranges_equations, mass_matrix and forcing), then a second one with
@@ -23,13 +28,18 @@ import sys
 import time
 
 
-def chain(n, base):
+def chain(n, base, angles="absolute"):
     import sympy as sm
     import sympy.physics.mechanics as me
 
     t = me.dynamicsymbols._t
     x = me.dynamicsymbols("x")
-    theta = [me.dynamicsymbols(f"theta_{i}") for i in range(1, n + 1)]
+    if angles == "absolute":
+        coordinates = [me.dynamicsymbols(f"theta_{i}") for i in range(1, n + 1)]
+        theta = coordinates
+    else:
+        coordinates = [me.dynamicsymbols(f"q_{i}") for i in range(1, n + 1)]
+        theta = [sum(coordinates[: i + 1], sm.S.Zero) for i in range(n)]
     m = [sm.Symbol(f"m_{i}") for i in range(1, n + 1)]
     l = [sm.Symbol(f"l_{i}") for i in range(1, n + 1)]
     g = sm.Symbol("g")
@@ -66,9 +76,9 @@ def chain(n, base):
         bodies.append(rod)
         joint = joint.locatenew(f"P_{i + 1}", l[i] * A.y)
     L = me.Lagrangian(N, *bodies)
-    lm = me.LagrangesMethod(L, [x] + theta, forcelist=forces, frame=N)
+    lm = me.LagrangesMethod(L, [x] + coordinates, forcelist=forces, frame=N)
     lm.form_lagranges_equations()
-    return lm.mass_matrix, lm.forcing, [x] + theta
+    return lm.mass_matrix, lm.forcing, [x] + coordinates
 
 
 def op_count(M, F, q):
@@ -94,17 +104,20 @@ def op_count(M, F, q):
 def main():
     links = int(sys.argv[1])
     base = sys.argv[2] if len(sys.argv) > 2 else "cart"
+    angles = sys.argv[3] if len(sys.argv) > 3 else "absolute"
+    if angles not in ("absolute", "relative"):
+        sys.exit(f"angles are `absolute` or `relative`, not `{angles}`")
     import sympy
     import sympy.physics.mechanics  # noqa: F401 (imported before the clock starts)
 
     start = time.perf_counter()
-    M, F, q = chain(links, base)
+    M, F, q = chain(links, base, angles)
     derive_s = time.perf_counter() - start
-    print(json.dumps({"links": links, "base": base, "derive_s": derive_s, "sympy": sympy.__version__}), flush=True)
+    print(json.dumps({"links": links, "base": base, "angles": angles, "derive_s": derive_s, "sympy": sympy.__version__}), flush=True)
     start = time.perf_counter()
     ops, subexpressions = op_count(M, F, q)
     cse_s = time.perf_counter() - start
-    print(json.dumps({"links": links, "base": base, "cse_ops": ops, "cse_subexpressions": subexpressions, "cse_s": cse_s}), flush=True)
+    print(json.dumps({"links": links, "base": base, "angles": angles, "cse_ops": ops, "cse_subexpressions": subexpressions, "cse_s": cse_s}), flush=True)
 
 
 if __name__ == "__main__":

@@ -5,8 +5,14 @@
 //! counts of eom's generated `rhs` and of SymPy's `cse()` of the same M and F.
 //!
 //! ```text
-//! cargo xtask bench-sympy [--base cart|wheel] [--sizes 1,2,4,8,16,32,64] [--timeout SECONDS]
+//! cargo xtask bench-sympy [--base cart|wheel] [--angles absolute|relative|both]
+//!                         [--sizes 1,2,4,8,16,32,64] [--timeout SECONDS]
 //! ```
+//!
+//! `--angles both` (the default) runs the chain in absolute angles and in relative joint
+//! angles (`q_i`, the absolute angles as the sums `q_1 + … + q_i`, on both sides) at each
+//! size in turn and prints them side by side; a convention whose SymPy run timed out is
+//! not run at larger sizes.
 //!
 //! Needs `python3` with SymPy (`pip install sympy`); says so and fails without it.
 
@@ -49,10 +55,16 @@ fn check_sympy() -> Result<String> {
 
 /// Runs the SymPy script for one size: the derivation within `limit`, then the `cse()`
 /// count within `limit` more. The child is killed (by its id) when it overruns.
-fn sympy(script: &Path, links: usize, base: &str, limit: Duration) -> Result<Outcome> {
+fn sympy(
+    script: &Path,
+    links: usize,
+    base: &str,
+    angles: &str,
+    limit: Duration,
+) -> Result<Outcome> {
     let mut child = Command::new("python3")
         .arg(script)
-        .args([links.to_string(), base.to_string()])
+        .args([links.to_string(), base.to_string(), angles.to_string()])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -97,6 +109,40 @@ fn sympy(script: &Path, links: usize, base: &str, limit: Duration) -> Result<Out
     Ok(outcome)
 }
 
+/// One size in one convention, as table cells: eom's derive time, SymPy's, their ratio,
+/// eom's rhs operations, SymPy's count after `cse()`, and their ratio.
+struct Cells {
+    eom: String,
+    sympy: String,
+    ratio: String,
+    eom_ops: String,
+    sympy_ops: String,
+    op_ratio: String,
+}
+
+fn cells(n: usize, ours: &Value, theirs: &Outcome, gave_up: Option<usize>, limit: f64) -> Cells {
+    // Wall clock on both sides: SymPy's time is its process's wall clock too.
+    let derive = derive_time(ours).0;
+    let ops = ours["rhs_ops"]["total"].as_u64().unwrap_or(0);
+    let none = || "—".to_string();
+    let (sympy, ratio, sympy_ops, op_ratio) = match theirs {
+        Outcome::Done { derive_s, cse_ops } => (
+            secs(*derive_s),
+            format!("{:.0}×", derive_s / derive),
+            cse_ops.map_or_else(none, |c| c.to_string()),
+            cse_ops.map_or_else(none, |c| format!("{:.2}", ops as f64 / c as f64)),
+        ),
+        Outcome::TimedOut => match gave_up {
+            Some(first) if first < n => {
+                (format!("not run (n = {first} timed out)"), none(), none(), none())
+            }
+            _ => (format!("> {limit} s"), none(), none(), none()),
+        },
+        Outcome::Failed(e) => (format!("failed: {e}"), none(), none(), none()),
+    };
+    Cells { eom: secs(derive), sympy, ratio, eom_ops: ops.to_string(), sympy_ops, op_ratio }
+}
+
 /// `cargo xtask bench-sympy`.
 pub fn run(root: &Path, args: &[String]) -> Result<()> {
     let version = check_sympy()?;
@@ -109,52 +155,89 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     let script = root.join("xtask/sympy_chain.py");
     let bin = build_bench(root)?;
     let header = machine();
-    let mut rows = Vec::new();
-    let mut gave_up: Option<usize> = None;
+    // rows[size] = (n, [(eom, SymPy) per convention]); gave_up[convention] = the first size
+    // at which SymPy timed out.
+    let mut rows: Vec<(usize, Vec<(Value, Outcome)>)> = Vec::new();
+    let mut gave_up: Vec<Option<usize>> = vec![None; bench.angles.len()];
     for &n in &bench.sizes {
-        eprintln!("n = {n}: eom…");
-        let ours = measure(&bin, n, "absolute", &bench)?;
-        let theirs = match gave_up {
-            Some(_) => Outcome::TimedOut,
-            None => {
-                eprintln!("n = {n}: SymPy (limit {} s)…", limit.as_secs_f64());
-                sympy(&script, n, &bench.base, limit)?
-            }
-        };
-        if matches!(theirs, Outcome::TimedOut) && gave_up.is_none() {
-            gave_up = Some(n);
+        let mut row = Vec::new();
+        for angles in &bench.angles {
+            eprintln!("n = {n}, {angles} angles: eom…");
+            row.push(measure(&bin, n, angles, &bench)?);
         }
-        rows.push((n, ours, theirs));
+        let mut outcomes = Vec::new();
+        for (c, angles) in bench.angles.iter().enumerate() {
+            let theirs = match gave_up[c] {
+                Some(_) => Outcome::TimedOut,
+                None => {
+                    eprintln!("n = {n}, {angles} angles: SymPy (limit {} s)…", limit.as_secs_f64());
+                    sympy(&script, n, &bench.base, angles, limit)?
+                }
+            };
+            if matches!(theirs, Outcome::TimedOut) && gave_up[c].is_none() {
+                gave_up[c] = Some(n);
+            }
+            outcomes.push(theirs);
+        }
+        rows.push((n, row.into_iter().zip(outcomes).collect()));
     }
     println!(
-        "`cargo xtask bench-sympy --base {}` — {header}; SymPy {version}, limit {} s per size.\n",
+        "`cargo xtask bench-sympy --base {} --angles {}` — {header}; SymPy {version}, limit {} s per size.\n",
         bench.base,
+        bench.angles_name(),
         limit.as_secs_f64()
     );
+    let limit = limit.as_secs_f64();
+    let table: Vec<(usize, Vec<Cells>)> = rows
+        .iter()
+        .map(|(n, per)| {
+            let cells = per
+                .iter()
+                .zip(&gave_up)
+                .map(|((ours, theirs), gave_up)| cells(*n, ours, theirs, *gave_up, limit))
+                .collect();
+            (*n, cells)
+        })
+        .collect();
+    if !bench.both() {
+        println!(
+            "| links | eom: derive (file → Equations) | SymPy: LagrangesMethod | SymPy / eom | eom: rhs ops after CSE | SymPy: count_ops after cse() | eom / SymPy |"
+        );
+        println!("|---:|---:|---:|---:|---:|---:|---:|");
+        for (n, cells) in &table {
+            let c = &cells[0];
+            println!(
+                "| {n} | {} | {} | {} | {} | {} | {} |",
+                c.eom, c.sympy, c.ratio, c.eom_ops, c.sympy_ops, c.op_ratio
+            );
+        }
+        return Ok(());
+    }
     println!(
-        "| links | eom: derive (file → Equations) | SymPy: LagrangesMethod | SymPy / eom | eom: rhs ops after CSE | SymPy: count_ops after cse() | eom / SymPy |"
+        "| links | eom: derive, absolute | eom: derive, relative | SymPy: LagrangesMethod, absolute | SymPy: LagrangesMethod, relative | SymPy / eom, absolute | SymPy / eom, relative |"
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|");
-    for (n, ours, theirs) in &rows {
-        // Wall clock on both sides: SymPy's time is its process's wall clock too.
-        let derive = derive_time(ours).0;
-        let ops = ours["rhs_ops"]["total"].as_u64().unwrap_or(0);
-        let (t, ratio, cse, op_ratio) = match theirs {
-            Outcome::Done { derive_s, cse_ops } => (
-                secs(*derive_s),
-                format!("{:.0}×", derive_s / derive),
-                cse_ops.map_or("—".into(), |c| c.to_string()),
-                cse_ops.map_or("—".into(), |c| format!("{:.2}", ops as f64 / c as f64)),
-            ),
-            Outcome::TimedOut => match gave_up {
-                Some(first) if first < *n => {
-                    (format!("not run (n = {first} timed out)"), "—".into(), "—".into(), "—".into())
-                }
-                _ => (format!("> {} s", limit.as_secs_f64()), "—".into(), "—".into(), "—".into()),
-            },
-            Outcome::Failed(e) => (format!("failed: {e}"), "—".into(), "—".into(), "—".into()),
-        };
-        println!("| {n} | {} | {t} | {ratio} | {ops} | {cse} | {op_ratio} |", secs(derive));
+    for (n, c) in &table {
+        println!(
+            "| {n} | {} | {} | {} | {} | {} | {} |",
+            c[0].eom, c[1].eom, c[0].sympy, c[1].sympy, c[0].ratio, c[1].ratio
+        );
+    }
+    println!();
+    println!(
+        "| links | eom: rhs ops after CSE, absolute | eom: rhs ops after CSE, relative | SymPy: count_ops after cse(), absolute | SymPy: count_ops after cse(), relative | eom / SymPy, absolute | eom / SymPy, relative |"
+    );
+    println!("|---:|---:|---:|---:|---:|---:|---:|");
+    for (n, c) in &table {
+        println!(
+            "| {n} | {} | {} | {} | {} | {} | {} |",
+            c[0].eom_ops,
+            c[1].eom_ops,
+            c[0].sympy_ops,
+            c[1].sympy_ops,
+            c[0].op_ratio,
+            c[1].op_ratio
+        );
     }
     Ok(())
 }
