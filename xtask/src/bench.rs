@@ -277,6 +277,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     } else {
         one_convention(&args, rows.iter().map(|r| &r[0]));
     }
+    println!("\n{}", forms(&args, &rows));
     Ok(())
 }
 
@@ -337,6 +338,31 @@ fn one_convention<'a>(args: &BenchArgs, rows: impl Iterator<Item = &'a Value> + 
         "\nFitted growth exponent over n ≥ 8 (time ∝ nᵖ, least squares in log–log): {}.",
         exponents(rows)
     );
+}
+
+/// Which sizes of each convention `eom_mech::lagrange` took on to the canonical form (it
+/// does where the working form's M and F multiply out to at most 2000 terms, deriving a
+/// second time), as a sentence.
+fn forms(args: &BenchArgs, rows: &[Vec<Value>]) -> String {
+    let parts: Vec<String> = args
+        .angles
+        .iter()
+        .enumerate()
+        .map(|(c, angles)| {
+            let canonical: Vec<String> = rows
+                .iter()
+                .filter(|row| row[c]["form"] == "canonical")
+                .map(|row| num(&row[c], "links").to_string())
+                .collect();
+            let sizes =
+                if canonical.is_empty() { "none".to_string() } else { canonical.join(", ") };
+            format!("{angles} angles n = {sizes}")
+        })
+        .collect();
+    format!(
+        "Derived a second time in canonical form (where the working form's M and F multiply out to at most 2000 terms; the other sizes stay in the working form): {}.",
+        parts.join("; ")
+    )
 }
 
 /// `a / b` of wall clock and of CPU time, as text: `1.23 / 1.19`.
@@ -501,6 +527,21 @@ mod tests {
         let t = targets(&rows);
         assert!(t.contains("within 2× at every n: yes"), "{t}");
         assert!(t.contains("under 2 s: yes"), "{t}");
+    }
+
+    #[test]
+    fn the_sizes_in_canonical_form_are_listed_per_convention() {
+        let mut rows = vec![
+            vec![row(4.0, 0.0, 0.0), row(4.0, 0.0, 0.0)],
+            vec![row(8.0, 0.0, 0.0), row(8.0, 0.0, 0.0)],
+        ];
+        rows[0][0]["form"] = "canonical".into();
+        rows[0][1]["form"] = "canonical".into();
+        rows[1][0]["form"] = "canonical".into();
+        rows[1][1]["form"] = "working".into();
+        let a = BenchArgs::parse(&[]).unwrap();
+        let f = forms(&a, &rows);
+        assert!(f.contains("absolute angles n = 4, 8; relative angles n = 4."), "{f}");
     }
 
     #[test]

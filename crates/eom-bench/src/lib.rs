@@ -72,6 +72,9 @@ pub struct Measurement {
     pub load: Timing,
     /// `eom_mech::lagrange`: `System` → `Equations`.
     pub lagrange: Timing,
+    /// The form `lagrange` ended in: canonical where the equations are small (derived a
+    /// second time, in canonical form), else the working form.
+    pub form: eom_mech::Form,
     /// Generating the module without Jacobians.
     pub codegen: Timing,
     /// Generating the module with the Jacobians (`None` when not measured).
@@ -190,6 +193,7 @@ pub fn measure(
         print,
         load,
         lagrange,
+        form: eq.form,
         codegen,
         codegen_jac,
         rhs_ops: stats.rhs_ops,
@@ -259,6 +263,10 @@ pub fn to_json(m: &Measurement) -> serde_json::Value {
         "print": t(&m.print),
         "load": t(&m.load),
         "lagrange": t(&m.lagrange),
+        "form": match m.form {
+            eom_mech::Form::Canonical => "canonical",
+            eom_mech::Form::Working => "working",
+        },
         "codegen": t(&m.codegen),
         "codegen_jacobians": m.codegen_jac.as_ref().map(t),
         "rhs_ops": {"adds": o.adds, "muls": o.muls, "divs": o.divs, "calls": o.calls, "total": o.total()},
