@@ -44,7 +44,7 @@ pub fn derive(links: usize, base: Base) -> Result<Equations> {
     derive_in(links, base, Angles::Absolute)
 }
 
-/// [`derive`] for the chain in the convention `angles`.
+/// [`fn@derive`] for the chain in the convention `angles`.
 pub fn derive_in(links: usize, base: Base, angles: Angles) -> Result<Equations> {
     let text = model_file_in(links, base, angles)?;
     Ok(eom_model::derive_str(&text, "chain.toml", eom_mech::Method::Lagrange)?)
