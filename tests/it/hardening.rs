@@ -535,3 +535,38 @@ fn a_sine_of_a_long_offset_sum_and_its_derivatives_are_bounded() {
     let sum: Vec<String> = (0..200).map(|i| format!("a{i}*b{i}")).collect();
     canonical_passes_are_bounded(&format!("x - l*sin(phi - {})^3", sum.join(" - ")));
 }
+
+#[test]
+fn a_second_derivative_of_a_product_of_many_factors_is_refused() {
+    // The parse fuzzer's timeout of this session (2.6 s in the instrumented target): the
+    // argument of `ddot` is below 2000 distinct nodes, its first derivative is not, and
+    // each node is a product of many factors. Every order is now checked, by nodes and by
+    // operands.
+    let text = r#"ue*l^1*dot(ph2*do*ddot(h4*dot(phi)^hih2*egF^sin(x^+(-T)^(1/3)+y)^21^g72^0^gm*g*pphih2*eg5_*ddot(h2*dotg0^g6rm^g*g^g72^F^y0gm2145^m^g5^l_927rm^g0^g6rm^g710^y0gm214^g72^F^y0gm2145^m^g5^m^l2^rg7_9m^g0^g6rm^g17^0^g72^D51^g72^0^g2pphim^g2^gm2072^m^g^l9514739m^g^l9514^g72^gm14^g72^F^0^g72^D51^g72^0^g2p72^m^gg734^exp(h2*dot(phi)^2/m*g*h*i5^172^0^g2p72^m^g2^gm2072^m^g^l95147y0gm2145^m^g5^l_927rm^g0^g6rm-g71^0^g72^DNmxi)^3/hih*i)^2/hi)"#;
+    let mut ex = store();
+    ex.coordinate("phi");
+    let err = bounded("parse", Duration::from_secs(20), || ex.parse_declaring(text)).unwrap_err();
+    assert!(err.to_string().contains("is above the limit of"), "{err}");
+    parse_passes_are_bounded(text);
+}
+
+#[test]
+fn huge_rationals_intern_quickly() {
+    // The parse fuzzer's second timeout of this session (3.1 s in the instrumented target):
+    // numbers near the 4096-bit fold bound under nested derivatives. Interning hashed each
+    // through `Ratio`'s continued fraction (a big division per step); it now hashes the
+    // numerator and denominator.
+    let mut ex = store();
+    ex.coordinate("phi");
+    let text = r#"ue*l^1*dot(ph2*do*ddot(h4*dot(phi)^hih2*egF^y0gm214211^0151/11^0151/2.211^0151/11^0151/2.211^0151/11^0151/sin(21/11^141*4e308*111^1411/11^141*4e308*111^141*41411/11^141*4e308*1150151/14e308*e_1^0151/11^0151/2.211^0151/11^0e-5^m^g5^m^g72^F51^g72^0^gm*g*pphih2*eg5_*ddot(h2*dot(phi)^1/m*gNmxi)^3/hih*1/m*gNmxi)^3/hih*i)^2/hi)"#;
+    bounded("parse", Duration::from_secs(20), || {
+        if let Ok(e) = ex.parse_declaring(text) {
+            let _ = ex.to_text(e);
+        }
+    });
+    // Equal values built differently are one node.
+    let mut ex = store();
+    let a = ex.parse("11^1000/7^900").unwrap();
+    let b = ex.parse("(11^500/7^450)^2").unwrap();
+    assert_eq!(a, b);
+}

@@ -10,9 +10,20 @@ use num_traits::{One, Signed, ToPrimitive, Zero};
 /// rather than building a gigantic integer.
 const MAX_FOLD_BITS: u64 = 4096;
 
-/// An exact rational number.
-#[derive(Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
+/// An exact rational number, always in lowest terms with a positive denominator.
+#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Debug)]
 pub struct Rational(Box<BigRational>);
+
+/// Hashes the numerator and the denominator. `Ratio`'s own `Hash` walks the continued
+/// fraction (one big division per step, so that unreduced ratios hash alike): for the
+/// 4096-bit numbers folding allows, that made interning one number take milliseconds (the
+/// parse fuzzer's timeout). Every `Rational` is reduced, so equal values have equal parts.
+impl std::hash::Hash for Rational {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.0.numer().hash(state);
+        self.0.denom().hash(state);
+    }
+}
 
 impl Rational {
     /// The integer `n`.

@@ -33,6 +33,11 @@ const MAX_ORDER: u8 = 8;
 /// build millions of nodes.
 const MAX_DERIVATIVE_NODES: usize = 2_000;
 
+/// The largest expression `dot`/`ddot` differentiate counted by operands (every child of
+/// every distinct node): the work of a derivative is in its products and sums, and a few
+/// hundred nodes that are each a product of many factors cost as much as many nodes.
+const MAX_DERIVATIVE_OPERANDS: usize = 4_000;
+
 /// The names that are functions, in the order the error hint lists them.
 const FUNCTIONS: [&str; 8] = ["sin", "cos", "tan", "exp", "ln", "sqrt", "dot", "ddot"];
 
@@ -522,17 +527,28 @@ impl Parser<'_, '_> {
                             ),
                         ));
                     }
-                    let size = self.ex.dag_size(&[arg]);
-                    if size > MAX_DERIVATIVE_NODES {
-                        return Err(self.error_at(
-                            call_span,
-                            format!(
-                                "{f}() of an expression of {size} distinct nodes is above the limit of {MAX_DERIVATIVE_NODES}"
-                            ),
-                        ));
-                    }
+                    // Each order is checked: `ddot` differentiates the first derivative,
+                    // which can be many times the argument.
                     let mut e = arg;
                     for _ in 0..order {
+                        let size = self.ex.dag_size(&[e]);
+                        if size > MAX_DERIVATIVE_NODES {
+                            return Err(self.error_at(
+                                call_span,
+                                format!(
+                                    "{f}() of an expression of {size} distinct nodes is above the limit of {MAX_DERIVATIVE_NODES}"
+                                ),
+                            ));
+                        }
+                        let operands = self.ex.dag_operands(e);
+                        if operands > MAX_DERIVATIVE_OPERANDS {
+                            return Err(self.error_at(
+                                call_span,
+                                format!(
+                                    "{f}() of an expression of {operands} operands is above the limit of {MAX_DERIVATIVE_OPERANDS}"
+                                ),
+                            ));
+                        }
                         e = self.ex.dt(e);
                     }
                     return Ok(e);

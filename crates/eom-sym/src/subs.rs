@@ -170,6 +170,20 @@ impl Exprs {
         self.free_symbols(e).contains(&s)
     }
 
+    /// The operands of the distinct nodes reachable from `e` (each node's children,
+    /// counted once per node): the size of the DAG by its edges.
+    pub fn dag_operands(&self, e: Id) -> usize {
+        self.reachable(&[e])
+            .into_iter()
+            .map(|id| match self.node(id) {
+                Node::Num(_) | Node::Sym(_) => 0,
+                Node::Add(xs) | Node::Mul(xs) => xs.len(),
+                Node::Pow(..) => 2,
+                Node::Call(..) => 1,
+            })
+            .sum()
+    }
+
     /// Number of distinct nodes reachable from `roots` (the size of the DAG).
     pub fn dag_size(&self, roots: &[Id]) -> usize {
         self.reachable(roots).len()
