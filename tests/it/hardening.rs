@@ -570,3 +570,18 @@ fn huge_rationals_intern_quickly() {
     let b = ex.parse("(11^500/7^450)^2").unwrap();
     assert_eq!(a, b);
 }
+
+#[test]
+fn derivatives_of_powers_with_huge_numbers_are_refused() {
+    // The parse fuzzer's third timeout of this session (1.9 s instrumented): nested
+    // derivatives of `sin(phi)^666666^66`, a 1277-bit exponent, build rationals of thousands
+    // of digits. `dot`/`ddot` of an expression holding a number above 512 bits is an error.
+    let text = r#"ue*l^1*dot(ph2*do*ddot(h2*dot(phi)^2/14^g70^0*l^1*dot(ph2*do*d^g0^g6rg*pphih2*eg5_*ddot(h2*sin(phi)^666666^66*gNmxi9272m^g0^g6rg*pphih2*eg5_*ddot(h2*sin(phi)^666666^66*gNmxi)^3/h2h*i)^2/hi)^g44^0^y0gm2145^m^g5^m^g^l_927rm^g0^g6rg*pphih2*eg5_*ddot(h2*sin(phi)^666666^66*gNmxi)^3/h2h*i)^2/hi)"#;
+    let mut ex = store();
+    ex.coordinate("phi");
+    let err = bounded("parse", Duration::from_secs(20), || ex.parse_declaring(text)).unwrap_err();
+    assert!(err.to_string().contains("bits is above the limit of 512"), "{err}");
+    // A number of a model's size is differentiated as before.
+    let e = ex.parse("dot(sin(phi)^12345/987654321)").unwrap();
+    assert_eq!(ex.to_text(e), "4115*cos(phi)*sin(phi)^12344*dot(phi)/329218107");
+}

@@ -282,15 +282,26 @@ fn an_unwritable_directory_is_a_clean_error_naming_the_path() {
     fs::set_permissions(&locked, fs::Permissions::from_mode(0o555)).unwrap();
     // Root writes anywhere: run eom as nobody then, for whom the folder is read-only.
     let root_user = is_root(&dir);
+    // Nobody may not reach the build's binary or the checkout (a clone in a folder of mode
+    // 0700, as `mktemp -d` makes): both are copied into the scratch folder, which they may.
+    let (eom, model) = if root_user {
+        let eom = dir.join("eom");
+        fs::copy(env!("CARGO_BIN_EXE_eom"), &eom).unwrap();
+        let model = dir.join("wheel_rod.toml");
+        fs::copy(wheel_rod(), &model).unwrap();
+        fs::set_permissions(&model, fs::Permissions::from_mode(0o644)).unwrap();
+        (eom, model.to_str().unwrap().to_string())
+    } else {
+        (PathBuf::from(env!("CARGO_BIN_EXE_eom")), wheel_rod())
+    };
     let run = |args: &[&str]| {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_eom"));
+        let mut c = Command::new(&eom);
         c.args(args).current_dir(&dir);
         if root_user {
             c.uid(65534).gid(65534);
         }
         c.output().expect("eom runs")
     };
-    let model = wheel_rod();
     let out = locked.join("wheel_rod.rs");
     let plot = locked.join("plot.svg");
     let sub = locked.join("sub");

@@ -38,6 +38,12 @@ const MAX_DERIVATIVE_NODES: usize = 2_000;
 /// hundred nodes that are each a product of many factors cost as much as many nodes.
 const MAX_DERIVATIVE_OPERANDS: usize = 4_000;
 
+/// The largest number (bits of numerator and denominator) in an expression `dot`/`ddot`
+/// differentiate: each derivative of a power multiplies by its exponent, so nested
+/// derivatives of `sin(phi)^(666666^66)` build rationals of thousands of digits whose gcds
+/// take seconds (the parse fuzzer). A model's numbers have a few digits.
+const MAX_DERIVATIVE_NUMBER_BITS: u64 = 512;
+
 /// The names that are functions, in the order the error hint lists them.
 const FUNCTIONS: [&str; 8] = ["sin", "cos", "tan", "exp", "ln", "sqrt", "dot", "ddot"];
 
@@ -537,6 +543,15 @@ impl Parser<'_, '_> {
                                 call_span,
                                 format!(
                                     "{f}() of an expression of {size} distinct nodes is above the limit of {MAX_DERIVATIVE_NODES}"
+                                ),
+                            ));
+                        }
+                        let bits = self.ex.largest_number_bits(e);
+                        if bits > MAX_DERIVATIVE_NUMBER_BITS {
+                            return Err(self.error_at(
+                                call_span,
+                                format!(
+                                    "{f}() of an expression holding a number of {bits} bits is above the limit of {MAX_DERIVATIVE_NUMBER_BITS}"
                                 ),
                             ));
                         }

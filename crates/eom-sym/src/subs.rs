@@ -184,6 +184,18 @@ impl Exprs {
             .sum()
     }
 
+    /// The size in bits (numerator and denominator) of the largest number in `e`.
+    pub fn largest_number_bits(&self, e: Id) -> u64 {
+        self.reachable(&[e])
+            .into_iter()
+            .filter_map(|id| match self.node(id) {
+                Node::Num(r) => Some(r.numer().bits() + r.denom().bits()),
+                _ => None,
+            })
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Number of distinct nodes reachable from `roots` (the size of the DAG).
     pub fn dag_size(&self, roots: &[Id]) -> usize {
         self.reachable(roots).len()
