@@ -254,13 +254,12 @@ impl Exprs {
 
     /// The largest size in bits (numerator and denominator) of the coefficients of `terms`.
     fn coefficient_bits(&self, terms: &[Id]) -> usize {
-        let bits = |r: &crate::Rational| (r.numer().bits() + r.denom().bits()) as usize;
         terms
             .iter()
             .map(|&t| match self.node(t) {
-                Node::Num(r) => bits(r),
+                Node::Num(r) => r.bits() as usize,
                 Node::Mul(fs) => match self.node(fs[0]) {
-                    Node::Num(r) => bits(r),
+                    Node::Num(r) => r.bits() as usize,
                     _ => 0,
                 },
                 _ => 0,

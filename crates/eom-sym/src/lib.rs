@@ -50,5 +50,6 @@ pub use exprs::Exprs;
 pub use latex::name_to_latex;
 pub use node::{Func, Id, Node};
 pub use number::Rational;
+pub use subs::DagMeasures;
 pub use symbol::{Symbol, SymbolKind};
 pub use tape::{OpCounts, Tape};

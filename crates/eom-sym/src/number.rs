@@ -86,6 +86,11 @@ impl Rational {
     pub fn is_negative(&self) -> bool {
         self.0.is_negative()
     }
+    /// Its size: the bits of the numerator and the denominator together.
+    pub fn bits(&self) -> u64 {
+        self.0.numer().bits() + self.0.denom().bits()
+    }
+
     /// Whether the denominator is one.
     pub fn is_integer(&self) -> bool {
         self.0.is_integer()

@@ -537,32 +537,27 @@ impl Parser<'_, '_> {
                     // which can be many times the argument.
                     let mut e = arg;
                     for _ in 0..order {
-                        let size = self.ex.dag_size(&[e]);
-                        if size > MAX_DERIVATIVE_NODES {
-                            return Err(self.error_at(
-                                call_span,
-                                format!(
-                                    "{f}() of an expression of {size} distinct nodes is above the limit of {MAX_DERIVATIVE_NODES}"
-                                ),
-                            ));
-                        }
-                        let bits = self.ex.largest_number_bits(e);
-                        if bits > MAX_DERIVATIVE_NUMBER_BITS {
-                            return Err(self.error_at(
-                                call_span,
-                                format!(
-                                    "{f}() of an expression holding a number of {bits} bits is above the limit of {MAX_DERIVATIVE_NUMBER_BITS}"
-                                ),
-                            ));
-                        }
-                        let operands = self.ex.dag_operands(e);
-                        if operands > MAX_DERIVATIVE_OPERANDS {
-                            return Err(self.error_at(
-                                call_span,
-                                format!(
-                                    "{f}() of an expression of {operands} operands is above the limit of {MAX_DERIVATIVE_OPERANDS}"
-                                ),
-                            ));
+                        let m = self.ex.dag_measures(e);
+                        let over = if m.nodes > MAX_DERIVATIVE_NODES {
+                            Some(format!(
+                                "{f}() of an expression of {} distinct nodes is above the limit of {MAX_DERIVATIVE_NODES}",
+                                m.nodes
+                            ))
+                        } else if m.number_bits > MAX_DERIVATIVE_NUMBER_BITS {
+                            Some(format!(
+                                "{f}() of an expression holding a number of {} bits is above the limit of {MAX_DERIVATIVE_NUMBER_BITS}",
+                                m.number_bits
+                            ))
+                        } else if m.operands > MAX_DERIVATIVE_OPERANDS {
+                            Some(format!(
+                                "{f}() of an expression of {} operands is above the limit of {MAX_DERIVATIVE_OPERANDS}",
+                                m.operands
+                            ))
+                        } else {
+                            None
+                        };
+                        if let Some(message) = over {
+                            return Err(self.error_at(call_span, message));
                         }
                         e = self.ex.dt(e);
                     }

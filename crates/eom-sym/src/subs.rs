@@ -170,34 +170,40 @@ impl Exprs {
         self.free_symbols(e).contains(&s)
     }
 
-    /// The operands of the distinct nodes reachable from `e` (each node's children,
-    /// counted once per node): the size of the DAG by its edges.
-    pub fn dag_operands(&self, e: Id) -> usize {
-        self.reachable(&[e])
-            .into_iter()
-            .map(|id| match self.node(id) {
-                Node::Num(_) | Node::Sym(_) => 0,
+    /// The size of the DAG of `e` by one walk: its distinct nodes, their operands (each
+    /// node's children, counted once per node) and the size in bits of its largest number
+    /// ([`crate::Rational::bits`]).
+    pub fn dag_measures(&self, e: Id) -> DagMeasures {
+        let mut m = DagMeasures::default();
+        for id in self.reachable(&[e]) {
+            m.nodes += 1;
+            m.operands += match self.node(id) {
+                Node::Num(r) => {
+                    m.number_bits = m.number_bits.max(r.bits());
+                    0
+                }
+                Node::Sym(_) => 0,
                 Node::Add(xs) | Node::Mul(xs) => xs.len(),
                 Node::Pow(..) => 2,
                 Node::Call(..) => 1,
-            })
-            .sum()
-    }
-
-    /// The size in bits (numerator and denominator) of the largest number in `e`.
-    pub fn largest_number_bits(&self, e: Id) -> u64 {
-        self.reachable(&[e])
-            .into_iter()
-            .filter_map(|id| match self.node(id) {
-                Node::Num(r) => Some(r.numer().bits() + r.denom().bits()),
-                _ => None,
-            })
-            .max()
-            .unwrap_or(0)
+            };
+        }
+        m
     }
 
     /// Number of distinct nodes reachable from `roots` (the size of the DAG).
     pub fn dag_size(&self, roots: &[Id]) -> usize {
         self.reachable(roots).len()
     }
+}
+
+/// What [`Exprs::dag_measures`] counts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DagMeasures {
+    /// Distinct nodes.
+    pub nodes: usize,
+    /// Children of the distinct nodes.
+    pub operands: usize,
+    /// Bits of the largest number.
+    pub number_bits: u64,
 }
