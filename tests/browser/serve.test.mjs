@@ -114,6 +114,17 @@ test("changing a parameter changes the plot", async () => {
   assert.notEqual(await page.$eval("#plot svg", (el) => el.innerHTML), after);
 });
 
+// A screenshot kept as an artifact. Chromium has sometimes (one CI run in three here) never
+// settled its font loading for one, and Playwright waits for fonts before it shoots: that
+// is reported, not taken for a failure of the page, whose assertions stand on their own.
+async function keep(name, options = {}) {
+  try {
+    await page.screenshot({ path: path.join(artifacts, name), timeout: 10000, ...options });
+  } catch (e) {
+    console.error(`screenshot ${name} not kept: ${e.message.split("\n")[0]}`);
+  }
+}
+
 test("the benchmark model beside it: both in the plot and in the animation", async () => {
   const n = await count("simulations");
   await page.selectOption("#compare", { label: "wheel_rod_motor.toml" });
@@ -123,7 +134,7 @@ test("the benchmark model beside it: both in the plot and in the animation", asy
     await page.getAttribute("#animation", "alt"),
     "Animation of the simulated motion: wheel_rod and wheel_rod_motor",
   );
-  await page.screenshot({ path: path.join(artifacts, "serve-compare.png") });
+  await keep("serve-compare.png");
   const m = await count("simulations");
   await page.selectOption("#compare", { label: "nothing" });
   await page.waitForFunction((k) => Number(document.body.dataset.simulations || 0) > k, m);
@@ -149,7 +160,7 @@ test("an error in the model file shows its diagnostic at its line", async () => 
   await page.click(`#diagnostics pre[data-line="${line}"]`);
   const at = await page.$eval("#text", (t) => t.value.slice(0, t.selectionStart).split("\n").length);
   assert.equal(at, line);
-  await page.screenshot({ path: path.join(artifacts, "serve-diagnostic.png") });
+  await keep("serve-diagnostic.png");
   // Fixed again: the diagnostics go, the derivation comes back.
   const m = await count("derivations");
   await page.fill("#text", good);
@@ -184,7 +195,7 @@ test("switching the derivation tab shows Newton–Euler", async () => {
   assert.ok(headings.includes("Free-body equations"), JSON.stringify(headings));
   assert.ok(headings.includes("Eliminating the reactions"));
   assert.ok((await page.$$("#panel-newton .katex")).length > 10);
-  await page.screenshot({ path: path.join(artifacts, "serve.png"), fullPage: true });
+  await keep("serve.png", { fullPage: true });
 });
 
 test("nothing came from elsewhere and no script failed", () => {
