@@ -585,3 +585,77 @@ fn derivatives_of_powers_with_huge_numbers_are_refused() {
     let e = ex.parse("dot(sin(phi)^12345/987654321)").unwrap();
     assert_eq!(ex.to_text(e), "4115*cos(phi)*sin(phi)^12344*dot(phi)/329218107");
 }
+
+/// A cart–pole Newton–Euler derives (its pivot and its track), whose force on the cart is
+/// `F*d30`, `d30` the end of a chain of definitions `d_k = d_{k-1}² + 1` from `sin(phi)`:
+/// a polynomial of degree 2³⁰ in `sin(phi)` in 30 short lines.
+fn squares_model() -> String {
+    let mut defs = String::from("[[definitions]]\nname = \"d0\"\nvalue = \"sin(phi)\"\n\n");
+    for k in 1..=30 {
+        defs.push_str(&format!(
+            "[[definitions]]\nname = \"d{k}\"\nvalue = \"d{0}*d{0} + 1\"\n\n",
+            k - 1
+        ));
+    }
+    format!(
+        "name = \"squares\"\ngravity = [\"0\", \"-g\"]\n\n\
+         [[parameters]]\nname = \"m\"\nvalue = 1.0\n\n\
+         [[parameters]]\nname = \"l\"\nvalue = 0.5\n\n\
+         [[parameters]]\nname = \"g\"\nvalue = 9.81\n\n\
+         [[coordinates]]\nname = \"x\"\n\n[[coordinates]]\nname = \"phi\"\n\n\
+         [[inputs]]\nname = \"F\"\n\n{defs}\
+         [[bodies]]\nname = \"cart\"\nmass = \"m\"\nposition = [\"x\", \"0\"]\n\n\
+         [[bodies]]\nname = \"pole\"\nmass = \"m\"\ninertia = \"m*l^2/12\"\n\
+         position = [\"x - l*sin(phi)\", \"l*cos(phi)\"]\nangle = \"phi\"\n\n\
+         [[loads]]\ntype = \"force\"\nname = \"drive\"\non = \"cart\"\n\
+         force = [\"F*d30\", \"0\"]\npoint = [\"x\", \"0\"]\n\n\
+         [[joints]]\ntype = \"revolute\"\nname = \"pivot\"\nbodies = [\"cart\", \"pole\"]\n\
+         point = [\"x\", \"0\"]\nreactions = [\"H\", \"V\"]\n\n\
+         [[contacts]]\ntype = \"sliding\"\nname = \"track\"\nbody = \"cart\"\n\
+         point = [\"x\", \"0\"]\nreactions = [\"N\"]\n"
+    )
+}
+
+#[test]
+fn newton_euler_past_its_bound_points_at_the_expression_that_weighs_most() {
+    // Issue 16.2: Newton–Euler's bound on canonical forms, reached on a small file, is a
+    // diagnostic at the expression (file, line, column) whose form is the largest. It
+    // took 2.4 s to reach while the work of big coefficients was charged by their size;
+    // it is now charged by the square of their words, as the gcds that reduce them cost.
+    let text = squares_model();
+    let err = bounded("Newton–Euler", Duration::from_secs(30), || {
+        eom_model::derive_str(&text, "squares.toml", eom_mech::Method::Newton)
+    })
+    .expect_err("past the bound");
+    let eom_model::DeriveError::Model(model) = &err else {
+        panic!("expected a located error, got {err}");
+    };
+    let [d] = model.diagnostics.as_slice() else { panic!("one diagnostic: {err}") };
+    assert!(d.message.starts_with("Newton–Euler needs canonical forms beyond the bound"), "{err}");
+    // It points at the value of one of the chain's definitions, as written in the file.
+    let written = &text[d.span.clone()];
+    assert!(written.starts_with("\"d") && written.ends_with(" + 1\""), "{written:?} in\n{err}");
+    assert!(err.to_string().starts_with("squares.toml:"), "{err}");
+    assert!(d.help.as_deref().is_some_and(|h| h.contains("weighs most")), "{err}");
+    // Lagrange's equations derive it (in the working form).
+    let eq = eom_model::derive_str(&text, "squares.toml", eom_mech::Method::Lagrange)
+        .expect("Lagrange derives it");
+    assert_eq!(eq.mass_matrix.len(), 2);
+}
+
+#[test]
+fn a_chain_large_as_a_whole_names_the_model_not_an_expression() {
+    // Ten links in relative angles pass Newton–Euler's bound with no expression large: no
+    // one place is to blame, and the error says so by naming the file alone.
+    use eom_mech::chain::{Angles, Base};
+    let text = eom_model::chain_file_in(10, Base::Cart, Angles::Relative).expect("a chain");
+    let err = eom_model::derive_str(&text, "chain10.toml", eom_mech::Method::Newton)
+        .expect_err("past the bound");
+    match &err {
+        eom_model::DeriveError::Mech { path, source } => {
+            assert_eq!(path, "chain10.toml");
+            assert!(matches!(**source, eom_mech::MechError::TooLarge { at: None, .. }), "{err}");
+        }
+        other => panic!("expected the model's error, got {other}"),
+    }
+}

@@ -197,6 +197,9 @@ pub enum MechError {
         budget: u64,
         /// What to do instead.
         hint: String,
+        /// The expression of the model whose canonical form is the largest, when the
+        /// system has a [`Source`](crate::Source).
+        at: Option<crate::Largest>,
     },
     /// An expression could not be evaluated (a missing value or a division by zero).
     #[error("{0}")]

@@ -60,6 +60,7 @@ mod lagrange;
 mod newton;
 mod shape;
 mod skeleton;
+mod source;
 mod state;
 mod system;
 mod virtual_work;
@@ -77,6 +78,7 @@ pub use newton::{
     NewtonTerms, Reaction, ReactionAxis, ReducedEquation, Substitution, newton,
 };
 pub use shape::{Part, Shape};
+pub use source::{Largest, Source, largest_canonical};
 pub use state::{Block, State};
 pub use system::{
     Body, Contact, ContactKind, Definition, Joint, JointKind, Load, LoadKind, Parameter, Quantity,

@@ -158,6 +158,9 @@ pub struct System {
     /// derives anything from them; an animation draws them instead of the default shapes
     /// of their bodies.
     pub shapes: Vec<Part>,
+    /// The text the system was loaded from and where its expressions are in it, when it
+    /// was loaded from a model file: errors about one expression point there.
+    pub source: Option<crate::Source>,
 }
 
 /// One component of a reaction force: an unknown of the Newton–Euler equations.
@@ -309,6 +312,7 @@ impl System {
             joints: Vec::new(),
             contacts: Vec::new(),
             shapes: Vec::new(),
+            source: None,
         }
     }
 

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use eom_mech::{Equations, MechError, Method, System};
 
-use crate::ModelError;
+use crate::{Diagnostic, ModelError};
 
 /// Why a model file did not give equations of motion.
 #[derive(Debug, thiserror::Error)]
@@ -29,7 +29,34 @@ pub fn derive(system: &System, method: Method, path: &str) -> Result<Equations, 
         Method::Lagrange => eom_mech::lagrange(system),
         Method::Newton => eom_mech::newton(system),
     };
-    derived.map_err(|e| DeriveError::Mech { path: path.to_string(), source: Box::new(e) })
+    derived.map_err(|e| located(system, path, e))
+}
+
+/// A derivation's error, as a diagnostic at the expression it names when the system was
+/// loaded from a file and the error names one.
+fn located(system: &System, path: &str, e: MechError) -> DeriveError {
+    let (Some(source), MechError::TooLarge { at: Some(at), .. }) = (&system.source, &e) else {
+        return DeriveError::Mech { path: path.to_string(), source: Box::new(e) };
+    };
+    let why = if at.exceeds {
+        format!(
+            "its canonical form alone takes more than the bound ({} products of terms)",
+            at.work
+        )
+    } else {
+        format!(
+            "its canonical form is the largest of the model's expressions ({} products of terms \
+             alone), and the method multiplies it further",
+            at.work
+        )
+    };
+    let diagnostic = Diagnostic::new(format!("{e}"), at.span.clone())
+        .help(format!("this expression weighs most: {why}"));
+    DeriveError::Model(ModelError {
+        path: path.to_string(),
+        text: source.text.to_string(),
+        diagnostics: vec![diagnostic],
+    })
 }
 
 /// Loads a model file and derives it by `method`.

@@ -225,14 +225,17 @@ impl Exprs {
         let (ta, tb) = (self.terms(a), self.terms(b));
         // Each product of terms is charged by the size of the coefficients it multiplies:
         // chains of squares of sums double their coefficients' digits at every level, and
-        // the arithmetic of those numbers, not the count of terms, is then the work.
+        // the arithmetic of those numbers, not the count of terms, is then the work. The
+        // charge grows with the square of the words (64 bits) of the coefficients, as the
+        // gcd that reduces each product does: charged linearly, 30 chained squares spent
+        // 2.4 s in gcds of kilobit numbers before Newton–Euler's bound was reached.
         let bits = self.coefficient_bits(&ta) + self.coefficient_bits(&tb);
         if bits > MAX_COEFFICIENT_BITS {
             // Past this the arithmetic of one coefficient (a gcd quadratic in its digits)
             // outweighs any count of terms: the product stays a product.
             return self.mul2(a, b);
         }
-        let weight = 1 + bits / 256;
+        let weight = 1 + (bits / 64).pow(2);
         if ta.len() == 1 && tb.len() == 1 {
             if !self.spend(weight) {
                 return self.mul2(a, b);

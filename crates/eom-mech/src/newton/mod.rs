@@ -45,10 +45,8 @@ pub fn newton(system: &System) -> Result<Equations, MechError> {
     let result = derive(&mut s, system);
     let over = s.ex().over_budget();
     s.ex().restore_budget(outer);
-    if over {
-        return Err(too_large());
-    }
-    let (record, projected, energies) = result?;
+    let result = if over { Err(too_large()) } else { result };
+    let (record, projected, energies) = result.map_err(|e| locate(e, system))?;
     let project::Projected { mass_matrix, forcing, generalized } = projected;
     s.finish(mass_matrix, forcing, generalized, energies, Derivation::Newton(Box::new(record)))
 }
@@ -68,6 +66,19 @@ pub(crate) fn too_large() -> MechError {
         hint: "derive it by Lagrange's equations, which keep large equations in the working \
                form"
             .into(),
+        at: None,
+    }
+}
+
+/// A bound that was reached, with the expression of the model file that weighs most in
+/// it (the one whose canonical form alone is the largest).
+fn locate(e: MechError, system: &System) -> MechError {
+    match e {
+        MechError::TooLarge { method, what, budget, hint, at: None } => {
+            let at = crate::largest_canonical(system, CANONICAL_BUDGET);
+            MechError::TooLarge { method, what, budget, hint, at }
+        }
+        e => e,
     }
 }
 

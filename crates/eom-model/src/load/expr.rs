@@ -58,6 +58,7 @@ impl Loader<'_> {
                     );
                     return None;
                 }
+                self.spans.push((id, t.span()));
                 return Some(id);
             }
             Err(e) => e,

@@ -38,6 +38,8 @@ pub fn load_str(source: &str, path: &str) -> Result<System, ModelError> {
     }
     loader.run(&raw);
     if loader.diags.is_empty() {
+        let spans = std::mem::take(&mut loader.spans);
+        loader.sys.source = Some(eom_mech::Source { text: source.into(), spans });
         Ok(loader.sys)
     } else {
         loader.diags.sort_by_key(|d| (d.span.start, d.span.end));
@@ -93,6 +95,8 @@ struct Loader<'a> {
     reactions: HashMap<String, Range<usize>>,
     /// Joint and contact names given so far, and where.
     constraint_names: HashMap<String, Range<usize>>,
+    /// Every expression parsed and where its string is, for the system's source.
+    spans: Vec<(Id, Range<usize>)>,
 }
 
 impl<'a> Loader<'a> {
@@ -125,6 +129,7 @@ impl<'a> Loader<'a> {
             contact_points: Vec::new(),
             reactions: HashMap::new(),
             constraint_names: HashMap::new(),
+            spans: Vec::new(),
         }
     }
 
