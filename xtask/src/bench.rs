@@ -341,7 +341,7 @@ fn one_convention<'a>(args: &BenchArgs, rows: impl Iterator<Item = &'a Value> + 
 }
 
 /// Which sizes of each convention `eom_mech::lagrange` took on to the canonical form (it
-/// does where the working form's M and F multiply out to at most 2000 terms, deriving a
+/// does where the working form's M and F multiply out to at most 500 terms, deriving a
 /// second time), as a sentence.
 fn forms(args: &BenchArgs, rows: &[Vec<Value>]) -> String {
     let parts: Vec<String> = args
@@ -360,7 +360,7 @@ fn forms(args: &BenchArgs, rows: &[Vec<Value>]) -> String {
         })
         .collect();
     format!(
-        "Derived a second time in canonical form (where the working form's M and F multiply out to at most 2000 terms; the other sizes stay in the working form): {}.",
+        "Derived a second time in canonical form (where the working form's M and F multiply out to at most 500 terms; the other sizes stay in the working form): {}.",
         parts.join("; ")
     )
 }

@@ -309,11 +309,12 @@ fn free(
 /// speed `uᵣ` it holds, the partial velocity `∂v/∂uᵣ`, and
 ///
 /// ```text
-/// M_rs = Σ w ∂v/∂uᵣ ∂v/∂uₛ        Fᵣ = Qᵣ − ∂Π/∂qᵣ − Σ w (v̇|_{u̇=0}) ∂v/∂uᵣ
+/// M_rs = Σ w ∂v/∂uᵣ ∂v/∂uₛ        Fᵣ = Qᵣ − ∂Π'/∂qᵣ − Σ w (v̇|_{u̇=0} − g) ∂v/∂uᵣ
 /// ```
 ///
 /// which is eq. (9) by `d/dt ∂K/∂q̇ᵣ − ∂K/∂qᵣ = Σ w v̇ ∂v/∂q̇ᵣ` (and Kane's equations with
-/// the speeds `u = q̇`).
+/// the speeds `u = q̇`), with gravity's `−∂Π/∂qᵣ = Σ m g·∂r/∂qᵣ` and `∂r/∂qᵣ = ∂v/∂q̇ᵣ`
+/// (`g` zero for an angular velocity; `Π'` the loads' potentials).
 ///
 /// Summed body by body, `M` of a chain has `O(n³)` terms. Where the partial velocities of
 /// consecutive speeds differ, along each axis, by the same expression `eᵣ` for every body
@@ -335,6 +336,19 @@ pub(crate) fn working_equations(
         state.coordinates.iter().enumerate().map(|(i, &s)| (s, i)).collect();
     let zero = ex.zero();
     let at_rest: HashMap<Id, Id> = state.speed_rates.iter().map(|&s| (ex.sym(s), zero)).collect();
+    // Gravity's generalized force on a body is `m g·∂r/∂qᵣ`, and `∂r/∂qᵣ = ∂v/∂q̇ᵣ` is the
+    // partial velocity, shared and nested along a chain: it goes with the bias as
+    // `m (v̇|_{q̈=0} − g)`, instead of `∂Π/∂qᵣ` of each body, whose flat sums make `F`
+    // of a chain in relative angles `O(n³)` operations. (Where gravity depends on the
+    // state, the potentials are differentiated as written.)
+    let constant_gravity = system.gravity.iter().all(|&g| {
+        ex.free_symbols(g)
+            .iter()
+            .all(|s| !coordinate_of.contains_key(s) && !state.speeds.contains(s))
+    });
+    let gravity: [Id; AXES] =
+        if constant_gravity { [system.gravity[0], system.gravity[1], zero] } else { [zero; AXES] };
+    let potentials = if constant_gravity { &potentials[bodies.len()..] } else { potentials };
     // Per velocity component: its axis (x, y, rotation), weight, partials by speed, and
     // weight times the acceleration at u̇ = 0.
     let mut components: Vec<(usize, Id, Vec<Option<Id>>)> = Vec::new();
@@ -355,6 +369,7 @@ pub(crate) fn working_equations(
                 .collect();
             let acceleration = ex.dt(velocity);
             let bias = ex.subs(acceleration, &at_rest);
+            let bias = ex.sub(bias, gravity[axis]);
             biases.push(ex.mul2(weight, bias));
             components.push((axis, weight, partial));
         }

@@ -12,10 +12,14 @@ use crate::{Equations, Form, MechError, System};
 
 /// The largest number of terms, multiplied out, that the mass matrix and forcing of the
 /// working form may have for the derivation to go on to the canonical form (see
-/// [`Form`]): the models of `models/` have at most a few hundred; a chain in relative
-/// angles passes it at 5 links, one in absolute angles at 10 (its terms grow as `n³`,
-/// relative angles' as `n⁵`).
-pub const CANONICAL_MAX_TERMS: u64 = 2_000;
+/// [`Form`]). The canonical pass costs about 15–35 µs per term of this estimate (a
+/// release build, measured on chains of 2–8 links in both conventions), so the bound
+/// keeps it near 10 ms on top of the working form's: the models of `models/` have at most
+/// 25; a chain in relative angles passes it at 4 links (1238, a canonical pass of 18 ms
+/// against 0.5 ms for the working form), one in absolute angles at 7 (its terms grow as
+/// `n³`, relative angles' as `n⁵`). At 2000, the bound of before, a 4-link relative chain
+/// took three times as long as an absolute one to derive and generate (issue 15).
+pub const CANONICAL_MAX_TERMS: u64 = 500;
 
 /// A bound on the products of terms of the canonical route (see [`eom_sym::Budget`]), in
 /// case the estimate above is far off.
@@ -24,7 +28,7 @@ pub const CANONICAL_BUDGET: u64 = 2_000_000;
 /// Derives the equations of motion of `system` by Lagrange's equations (9). The
 /// equations are first built in the working form, whose size does not depend on the
 /// choice of coordinates; where their canonical form is small (at most
-/// 2000 terms multiplied out, `CANONICAL_MAX_TERMS`), the derivation is done again in canonical form, with
+/// 500 terms multiplied out, `CANONICAL_MAX_TERMS`), the derivation is done again in canonical form, with
 /// every term of eq. (9) recorded for the report.
 pub fn lagrange(system: &System) -> Result<Equations, MechError> {
     lagrange_in(system, None)
