@@ -19,6 +19,7 @@ use crate::{Equations, Form, MechError, System};
 /// against 0.5 ms for the working form), one in absolute angles at 7 (its terms grow as
 /// `n³`, relative angles' as `n⁵`). At 2000, the bound of before, a 4-link relative chain
 /// took three times as long as an absolute one to derive and generate (issue 15).
+/// `cargo run --release -p eom-bench --example canonical_cost` measures it.
 pub const CANONICAL_MAX_TERMS: u64 = 500;
 
 /// A bound on the products of terms of the canonical route (see [`eom_sym::Budget`]), in

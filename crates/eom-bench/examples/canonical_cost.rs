@@ -1,4 +1,8 @@
-//! Scratch: working vs canonical Lagrange per size.
+//! What the canonical second pass of `eom_mech::lagrange` costs against the working form,
+//! on cart chains of 2–8 links in both conventions, next to the estimate that decides it
+//! (`Exprs::expanded_size` of the working form's M and F, against `CANONICAL_MAX_TERMS`)
+//! and the size of the canonical result: the measurement behind that bound.
+//! `cargo run --release -p eom-bench --example canonical_cost`
 use eom_mech::Form;
 use eom_mech::chain::{Angles, Base};
 use std::time::Instant;
