@@ -167,6 +167,7 @@ pub fn run(args: AnimateArgs) -> Result<(), Failure> {
         rtol: args.rtol,
         atol: args.atol,
         dt: args.dt,
+        columns: Vec::new(),
     };
     let options = svg::Options { width: args.width, speed: args.speed, hold: 1.0 };
     let animation = Animation::new(settings, args.fps, options)?;

@@ -17,6 +17,7 @@ mod paper;
 mod plot;
 mod reactions;
 mod serve;
+mod signal;
 mod simulate;
 mod sym;
 
@@ -93,6 +94,17 @@ pub enum Failure {
     Model(String),
     /// Anything else.
     Other(anyhow::Error),
+}
+
+impl std::fmt::Display for Failure {
+    /// The message alone, as `main` prints it after `error: ` (a model's diagnostics as
+    /// rendered).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Usage(text) | Failure::Run(text) | Failure::Model(text) => f.write_str(text),
+            Failure::Other(e) => write!(f, "{e:#}"),
+        }
+    }
 }
 
 impl From<anyhow::Error> for Failure {

@@ -75,6 +75,7 @@ pub fn run(args: PaperArgs) -> Result<(), Failure> {
             rtol: 1e-10,
             atol: 1e-12,
             dt: None,
+            columns: Vec::new(),
         };
         let a = simulate_model(&corrected, &settings)?;
         bar.inc(1);
@@ -137,6 +138,7 @@ fn fig5_animation(
         rtol: 1e-10,
         atol: 1e-12,
         dt: None,
+        columns: Vec::new(),
     };
     let animation = crate::animate::Animation::new(settings, 25.0, Default::default())?;
     let panels = animation.frames(&[corrected, benchmark])?;

@@ -65,21 +65,30 @@ impl Reactions {
         Ok(Reactions { tape, names, friction, parameters: values, n, ns })
     }
 
-    /// Columns (name, values at each sample): every reaction, then `mu_<contact>`.
-    pub fn columns(&self, sol: &Solution, model: &TapeModel, u: &[f64]) -> Vec<(String, Vec<f64>)> {
+    /// Columns (name, values at each sample): every reaction, then `mu_<contact>`, with
+    /// the inputs at each sample's time.
+    pub fn columns(
+        &self,
+        sol: &Solution,
+        model: &TapeModel,
+        inputs: &crate::signal::Inputs,
+    ) -> Vec<(String, Vec<f64>)> {
         let (n, ns) = (self.n, self.ns);
         let mut cols: Vec<(String, Vec<f64>)> =
             self.names.iter().map(|r| (r.clone(), Vec::new())).collect();
         cols.extend(self.friction.iter().map(|(c, _, _)| (format!("mu_{c}"), Vec::new())));
-        let mut args = vec![0.0; n + 2 * ns];
-        args.extend_from_slice(u);
+        let nu = inputs.names.len();
+        let mut u = vec![0.0; nu];
+        let mut args = vec![0.0; n + 2 * ns + nu];
         args.extend_from_slice(&self.parameters);
         let mut scratch = self.tape.new_scratch();
         let mut out = vec![0.0; self.names.len()];
         let mut qdd = vec![0.0; ns];
-        for k in 0..sol.len() {
+        for (k, &t) in sol.times().iter().enumerate() {
             let x = sol.state(k);
-            if !model.accelerations(x, u, &mut qdd) {
+            inputs.at(t, &mut u);
+            args[n + 2 * ns..n + 2 * ns + nu].copy_from_slice(&u);
+            if !model.accelerations(x, &u, &mut qdd) {
                 qdd.fill(f64::NAN);
             }
             args[..n + ns].copy_from_slice(x);

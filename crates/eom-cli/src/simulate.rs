@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use eom_sim::{Constant, Dopri5, FixedStep, Solution};
+use eom_sim::{Dopri5, FixedStep, Solution};
 use eom_tape::TapeModel;
 use serde_json::json;
 
@@ -36,7 +36,8 @@ pub struct SimulateArgs {
 /// How to simulate: inputs, parameters, initial state, integrator.
 #[derive(Args, Debug, Clone)]
 pub struct Settings {
-    /// A constant input, NAME=VALUE (a step from t = 0); unset inputs are 0.
+    /// An input, NAME=VALUE (a step from t = 0) or NAME=EXPR, an expression of the time
+    /// `t` and the parameters (`T=0.1*sin(2*t)`); unset inputs are 0.
     #[arg(long = "input", value_name = "NAME=VALUE")]
     pub inputs: Vec<String>,
     /// Change a parameter, NAME=VALUE.
@@ -63,6 +64,11 @@ pub struct Settings {
     /// Step size (rk4); by default a tenth of the sample interval.
     #[arg(long)]
     pub dt: Option<f64>,
+    /// An extra column, NAME=EXPR: an expression of `t`, the coordinates, their rates
+    /// (`dot(x)` or `x_dot`), the inputs, the parameters, the model's definitions and its
+    /// energies `K` and `Pi` (`E=K + Pi`).
+    #[arg(long = "column", value_name = "NAME=EXPR")]
+    pub columns: Vec<String>,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,13 +96,13 @@ pub struct Run {
     pub coordinates: Vec<(String, String)>,
     /// Parameter values used.
     pub parameters: Vec<(String, f64)>,
-    /// Input values used.
-    pub inputs: Vec<(String, f64)>,
+    /// The inputs used (constants or expressions of the time).
+    pub inputs: crate::signal::Inputs,
     /// The trajectory.
     pub solution: Solution,
     /// The model it was computed with.
     pub model: TapeModel,
-    /// Extra columns (name, value per sample), e.g. reactions.
+    /// Extra columns (name, value per sample): `--column`s, reactions.
     pub extra: Vec<(String, Vec<f64>)>,
 }
 
@@ -139,16 +145,9 @@ pub fn simulate_model(path: &Path, s: &Settings) -> Result<Run, Failure> {
         slot.1 = value;
         model.set_parameter(&name, value).map_err(|e| Failure::Usage(e.to_string()))?;
     }
-    let input_names: Vec<String> = sys.inputs.iter().map(|u| u.name.clone()).collect();
-    let mut inputs: Vec<(String, f64)> = input_names.iter().map(|n| (n.clone(), 0.0)).collect();
-    for a in &s.inputs {
-        let (name, value) = assignment(a, "--input")?;
-        let slot = inputs
-            .iter_mut()
-            .find(|p| p.0 == name)
-            .ok_or_else(|| unknown("--input", "input", &name, &input_names))?;
-        slot.1 = value;
-    }
+    let values: Vec<f64> = parameters.iter().map(|p| p.1).collect();
+    let inputs = crate::signal::Inputs::new(&eq, &s.inputs, &values)?;
+    let columns = crate::signal::Columns::new(&eq, &s.columns)?;
     let state_names: Vec<String> = eom_sim::Dynamics::state_names(&model);
     let mut x0 = vec![0.0; state_names.len()];
     for a in &s.initial {
@@ -171,7 +170,7 @@ pub fn simulate_model(path: &Path, s: &Settings) -> Result<Run, Failure> {
     if s.samples < 2 {
         return Err(Failure::Usage("--samples: at least 2 (t = 0 and t_end)".into()));
     }
-    let u = Constant(inputs.iter().map(|p| p.1).collect());
+    let u = &inputs;
     let times: Vec<f64> =
         (0..s.samples).map(|k| s.t_end * k as f64 / (s.samples - 1) as f64).collect();
     let solution = match s.integrator {
@@ -179,7 +178,7 @@ pub fn simulate_model(path: &Path, s: &Settings) -> Result<Run, Failure> {
             .with_rtol(s.rtol)
             .with_atol(s.atol)
             .with_sample_times(times)
-            .solve(&model, &u, 0.0, s.t_end, &x0),
+            .solve(&model, u, 0.0, s.t_end, &x0),
         Integrator::Rk4 => {
             let interval = s.t_end / (s.samples - 1) as f64;
             let dt = s.dt.unwrap_or(interval / 10.0);
@@ -189,10 +188,11 @@ pub fn simulate_model(path: &Path, s: &Settings) -> Result<Run, Failure> {
             let every = (interval / dt).ceil().max(1.0) as usize;
             FixedStep::rk4(interval / every as f64)
                 .with_sample_every(every)
-                .solve(&model, &u, 0.0, s.t_end, &x0)
+                .solve(&model, u, 0.0, s.t_end, &x0)
         }
     }
     .map_err(|e| Failure::Run(format!("{}: {e}", path.display())))?;
+    let extra = columns.values(&solution, &inputs, &values);
     Ok(Run {
         name: sys.name.clone(),
         coordinates: sys.coordinates.iter().map(|c| (c.name.clone(), c.unit.clone())).collect(),
@@ -200,7 +200,7 @@ pub fn simulate_model(path: &Path, s: &Settings) -> Result<Run, Failure> {
         inputs,
         solution,
         model,
-        extra: Vec::new(),
+        extra,
     })
 }
 
@@ -253,8 +253,7 @@ pub fn json(run: &Run, s: &Settings) -> serde_json::Value {
         .collect();
     let params: serde_json::Map<String, serde_json::Value> =
         run.parameters.iter().map(|(n, v)| (n.clone(), json!(v))).collect();
-    let inputs: serde_json::Map<String, serde_json::Value> =
-        run.inputs.iter().map(|(n, v)| (n.clone(), json!(v))).collect();
+    let inputs = run.inputs.json();
     json!({
         "model": run.name,
         "parameters": params,
@@ -266,6 +265,9 @@ pub fn json(run: &Run, s: &Settings) -> serde_json::Value {
 }
 
 pub fn run(args: SimulateArgs) -> Result<(), Failure> {
+    if let Some(o) = &args.output {
+        column_not_file(o)?;
+    }
     for p in [&args.plot].into_iter().flatten() {
         crate::plot::check_extension(p)?;
     }
@@ -273,8 +275,8 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
     let mut main = simulate_model(&args.model, &args.settings)?;
     if args.reactions {
         let reactions = crate::reactions::Reactions::new(&args.model, &main.parameters)?;
-        let u: Vec<f64> = main.inputs.iter().map(|p| p.1).collect();
-        main.extra = reactions.columns(&main.solution, &main.model, &u);
+        let columns = reactions.columns(&main.solution, &main.model, &main.inputs);
+        main.extra.extend(columns);
     }
     bar.inc(1);
     let mut others = Vec::new();
@@ -305,10 +307,23 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
     crate::output::write_output(args.output.as_deref(), &text)
 }
 
-/// `T = 1 N m`-style text of a run's inputs.
+/// `T = 1`-style text of a run's inputs.
 pub fn describe_inputs(run: &Run) -> String {
-    if run.inputs.is_empty() {
-        return "no input".into();
+    run.inputs.describe()
+}
+
+/// `-o E=K+Pi` names a file, though it reads as a column: a usage error that says which
+/// flag adds a column (`./E=K+Pi` writes such a file).
+fn column_not_file(path: &Path) -> Result<(), Failure> {
+    let text = path.to_string_lossy();
+    let Some((name, _)) = text.split_once('=') else { return Ok(()) };
+    let identifier = name.chars().next().is_some_and(|c| c.is_alphabetic() || c == '_')
+        && name.chars().all(|c| c.is_alphanumeric() || c == '_');
+    if identifier {
+        return Err(Failure::Usage(format!(
+            "-o/--output `{text}` names the file to write the trajectory to; to add a column \
+             `{name}`, give `--column '{text}'` (to write to a file of that name, `-o ./{text}`)"
+        )));
     }
-    run.inputs.iter().map(|(n, v)| format!("{n} = {v}")).collect::<Vec<_>>().join(", ")
+    Ok(())
 }

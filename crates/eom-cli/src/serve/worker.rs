@@ -9,7 +9,7 @@ use std::io::Read;
 
 use clap::Args;
 use eom_mech::{Equations, MechError, System};
-use eom_sim::{Constant, Dopri5};
+use eom_sim::Dopri5;
 use eom_tape::TapeModel;
 use serde_json::{Value, json};
 
@@ -253,12 +253,11 @@ fn simulate_one(
         }
     }
     let input_names: Vec<String> = sys.inputs.iter().map(|u| u.name.clone()).collect();
-    let mut inputs: Vec<(String, f64)> = input_names.iter().map(|n| (n.clone(), 0.0)).collect();
-    for (name, v) in given("inputs", &input_names)? {
-        if let Some(slot) = inputs.iter_mut().find(|p| p.0 == name) {
-            slot.1 = v;
-        }
-    }
+    let assignments: Vec<String> =
+        given("inputs", &input_names)?.iter().map(|(n, v)| format!("{n}={v:?}")).collect();
+    let numbers: Vec<f64> = parameters.iter().map(|p| p.1).collect();
+    let inputs = crate::signal::Inputs::new(&eq, &assignments, &numbers)
+        .map_err(|e| failure(e.to_string()))?;
     let state_names = eom_sim::Dynamics::state_names(&tape);
     let mut x0 = vec![0.0; state_names.len()];
     for (name, v) in given("initial", &state_names)? {
@@ -268,15 +267,13 @@ fn simulate_one(
     }
     let n = (t_end * FPS).round() as usize + 1;
     let times: Vec<f64> = (0..n).map(|k| t_end * k as f64 / (n - 1) as f64).collect();
-    let u = Constant(inputs.iter().map(|p| p.1).collect());
     let solution = Dopri5::new()
         .with_rtol(1e-9)
         .with_atol(1e-12)
         .with_sample_times(times)
-        .solve(&tape, &u, 0.0, t_end, &x0)
+        .solve(&tape, &inputs, 0.0, t_end, &x0)
         .map_err(|e| failure(format!("the simulation failed: {e}")))?;
     let scene = eom_anim::Scene::of(&system).map_err(|e| failure(e.to_string()))?;
-    let numbers: Vec<f64> = parameters.iter().map(|p| p.1).collect();
     let frames = scene.frames(&numbers, &solution).map_err(|e| failure(e.to_string()))?;
     let run = Run {
         name: sys.name.clone(),
