@@ -2,6 +2,7 @@
 
 mod generated;
 mod hardening;
+mod kane;
 mod layout;
 mod malformed;
 mod models;

@@ -104,6 +104,28 @@ proptest! {
         prop_assert_eq!(n.reactions().len(), 2 * links.len() + if base == Base::Cart { 1 } else { 2 });
     }
 
+    /// Kane's `F_r + F_r* = 0` gives Lagrange's `M` and `F` on random chains in either
+    /// convention: by canonical form where both derive canonically, else by the exact
+    /// randomized test (the working forms of the two methods are built alike).
+    #[test]
+    fn lagrange_equals_kane(
+        base in base(),
+        relative in any::<bool>(),
+        links in prop::collection::vec(link(), 1..=4),
+        units in prop::collection::vec(0.0f64..1.0, 4),
+    ) {
+        let angles = if relative { Angles::Relative } else { Angles::Absolute };
+        let sys = random_chain_in(base, angles, &links, &units);
+        let l = eom_mech::lagrange(&sys).unwrap();
+        let k = eom_mech::kane(&sys).unwrap_or_else(|e| panic!("{e}"));
+        prop_assert_eq!(l.form, k.form);
+        let a = eom_mech::compare(&l, &k);
+        prop_assert!(a.equal, "{:?}", a.differences);
+        if l.form == eom_mech::Form::Canonical {
+            prop_assert_eq!(a.method, Method::Canonical);
+        }
+    }
+
     /// Without input and without dissipation, `K + Π` is constant along a trajectory of
     /// 1 s from a random state (DOPRI5 at rtol 1e-10 through the tape).
     #[test]

@@ -41,8 +41,14 @@ enum DeriveMethod {
     Lagrange,
     /// Newton–Euler: free bodies, reaction forces, their elimination (eq. 5–8).
     Newton,
-    /// Both, and the verdict of comparing their M and F.
+    /// Kane's method: partial velocities, generalized active and inertia forces,
+    /// F_r + F_r* = 0.
+    Kane,
+    /// Lagrange and Newton–Euler, and the verdict of comparing their M and F.
     Both,
+    /// Every method that applies (Lagrange, Newton–Euler, Kane), and whether each agrees
+    /// with Lagrange's.
+    All,
 }
 
 pub fn run(args: DeriveArgs) -> Result<(), Failure> {
@@ -56,7 +62,26 @@ pub fn run(args: DeriveArgs) -> Result<(), Failure> {
         s.push('\n');
         Ok(s)
     };
-    let out = if args.method == DeriveMethod::Both {
+    let out = if args.method == DeriveMethod::All {
+        let mut all = vec![derive(Method::Lagrange)?];
+        let mut skipped = Vec::new();
+        for method in [Method::Newton, Method::Kane] {
+            match eom_model::derive(&system, method, &path) {
+                Ok(eq) => all.push(eq),
+                Err(eom_model::DeriveError::Mech { source, .. }) => {
+                    skipped.push((method, source.to_string()));
+                }
+                Err(e) => return Err(Failure::Model(e.to_string())),
+            }
+        }
+        let verdicts: Vec<_> = all[1..].iter().map(|eq| eom_mech::compare(&all[0], eq)).collect();
+        match args.format {
+            Format::Text => eom_report::text_all(&all, &verdicts, &skipped),
+            Format::Markdown => eom_report::markdown_all(&all, &verdicts, &skipped),
+            Format::Latex => eom_report::latex_all(&all, &verdicts, &skipped),
+            Format::Json => json(eom_report::json_all(&all, &verdicts, &skipped))?,
+        }
+    } else if args.method == DeriveMethod::Both {
         let l = derive(Method::Lagrange)?;
         let n = derive(Method::Newton)?;
         let a = eom_mech::compare(&l, &n);
@@ -67,10 +92,10 @@ pub fn run(args: DeriveArgs) -> Result<(), Failure> {
             Format::Json => json(eom_report::json_both(&l, &n, &a))?,
         }
     } else {
-        let eq = derive(if args.method == DeriveMethod::Newton {
-            Method::Newton
-        } else {
-            Method::Lagrange
+        let eq = derive(match args.method {
+            DeriveMethod::Newton => Method::Newton,
+            DeriveMethod::Kane => Method::Kane,
+            _ => Method::Lagrange,
         })?;
         match args.format {
             Format::Text => eom_report::text(&eq),

@@ -197,3 +197,45 @@ fn reactions_along_a_trajectory_show_the_friction_rolling_needs() {
     assert!((first[8] - 7.0 * 9.81).abs() < 1e-9, "{first:?}");
     assert!((first[9] - first[7].abs() / first[8]).abs() < 1e-12);
 }
+
+#[test]
+fn derive_by_kane_and_by_every_method() {
+    let o = eom(&["derive", "models/wheel_rod_motor.toml", "--method", "kane"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("# by Kane's method"), "{text}");
+    assert!(text.contains("F[phi] = -T + g*l*m_r*sin(phi)"), "{text}");
+    let o = eom(&["derive", "models/wheel_rod_motor.toml", "--method", "all", "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!(v["method"], "all");
+    let methods: Vec<&str> = v["derivations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["method"].as_str().unwrap())
+        .collect();
+    assert_eq!(methods, ["lagrange", "newton", "kane"]);
+    for a in v["agreement"].as_array().unwrap() {
+        assert_eq!(a["equal"], true, "{a}");
+        assert_eq!(a["method"], "canonical", "{a}");
+    }
+    // A model without joints: Newton–Euler does not apply, and the output says why.
+    let dir = std::env::temp_dir().join(format!("eom-all-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = dir.join("spring.toml");
+    std::fs::write(
+        &model,
+        "name = \"spring\"\n\n[[parameters]]\nname = \"m\"\nvalue = 1.0\n\n\
+         [[parameters]]\nname = \"c\"\nvalue = 4.0\n\n[[coordinates]]\nname = \"x\"\n\n\
+         [[bodies]]\nname = \"block\"\nmass = \"m\"\nposition = [\"x\", \"0\"]\n\n\
+         [[loads]]\ntype = \"spring\"\nname = \"s\"\nstiffness = \"c\"\nextension = \"x\"\n",
+    )
+    .unwrap();
+    let o = eom(&["derive", model.to_str().unwrap(), "--method", "all"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("# Lagrange and Kane's method agree"), "{text}");
+    assert!(text.contains("# Newton–Euler does not apply: "), "{text}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

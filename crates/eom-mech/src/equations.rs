@@ -15,14 +15,19 @@ pub enum Method {
     /// Newton–Euler: a free body per body with the reaction forces of joints and
     /// contacts as unknowns, eq. (5)–(8).
     Newton,
+    /// Kane's method: partial velocities, generalized active and inertia forces,
+    /// `F_r + F_r* = 0`.
+    Kane,
 }
 
 impl Method {
-    /// The method's name as on the command line and in JSON: `lagrange`, `newton`.
+    /// The method's name as on the command line and in JSON: `lagrange`, `newton`,
+    /// `kane`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Lagrange => "lagrange",
             Method::Newton => "newton",
+            Method::Kane => "kane",
         }
     }
 }
@@ -101,6 +106,8 @@ pub enum Derivation {
     Lagrange(Vec<LagrangeTerms>),
     /// Newton–Euler: the free bodies, the reactions and their elimination.
     Newton(Box<NewtonTerms>),
+    /// Kane's method: partial velocities, `F_r` and `F_r*` (empty in the working form).
+    Kane(Box<crate::KaneTerms>),
 }
 
 impl Equations {
@@ -109,6 +116,7 @@ impl Equations {
         match self.derivation {
             Derivation::Lagrange(_) => Method::Lagrange,
             Derivation::Newton(_) => Method::Newton,
+            Derivation::Kane(_) => Method::Kane,
         }
     }
 
@@ -116,6 +124,14 @@ impl Equations {
     pub fn lagrange_terms(&self) -> Option<&[LagrangeTerms]> {
         match &self.derivation {
             Derivation::Lagrange(terms) => Some(terms),
+            _ => None,
+        }
+    }
+
+    /// Kane's steps, if Kane's method derived these (empty in the working form).
+    pub fn kane_terms(&self) -> Option<&crate::KaneTerms> {
+        match &self.derivation {
+            Derivation::Kane(terms) => Some(terms),
             _ => None,
         }
     }

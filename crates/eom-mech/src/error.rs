@@ -201,6 +201,9 @@ pub enum MechError {
         /// system has a [`Source`](crate::Source).
         at: Option<crate::Largest>,
     },
+    /// Kane's method as eom writes it does not apply to the system.
+    #[error("Kane's method needs {0}")]
+    NotForKane(String),
     /// An expression could not be evaluated (a missing value or a division by zero).
     #[error("{0}")]
     Eval(#[from] eom_sym::SymError),

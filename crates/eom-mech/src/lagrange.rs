@@ -42,9 +42,7 @@ pub fn lagrange_in(system: &System, form: Option<Form>) -> Result<Equations, Mec
         Some(Form::Canonical) => Ok(canonical(system, None)?.expect("no bound to go past")),
         None => {
             let w = working(system)?;
-            let mut roots: Vec<Id> = w.mass_matrix.iter().flatten().copied().collect();
-            roots.extend(&w.forcing);
-            if w.system.exprs.expanded_size(&roots) > CANONICAL_MAX_TERMS {
+            if !small(&w) {
                 return Ok(w);
             }
             Ok(canonical(system, Some(CANONICAL_BUDGET))?.unwrap_or(w))
@@ -67,8 +65,25 @@ fn canonical(system: &System, budget: Option<u64>) -> Result<Option<Equations>, 
     s.finish(mass_matrix, forcing, generalized, energies, Derivation::Lagrange(lagrange)).map(Some)
 }
 
+/// Whether equations in the working form are small enough, multiplied out, to be
+/// derived again in canonical form (at most [`CANONICAL_MAX_TERMS`]).
+pub(crate) fn small(w: &Equations) -> bool {
+    let mut roots: Vec<Id> = w.mass_matrix.iter().flatten().copied().collect();
+    roots.extend(&w.forcing);
+    w.system.exprs.expanded_size(&roots) <= CANONICAL_MAX_TERMS
+}
+
 /// The working-form route: `M` and `F` from the bodies' velocities as built.
 fn working(system: &System) -> Result<Equations, MechError> {
+    working_with(system, Derivation::Lagrange(Vec::new()))
+}
+
+/// The working-form route, recorded as `derivation` (which has no steps: the working
+/// form's equations are Lagrange's and Kane's alike).
+pub(crate) fn working_with(
+    system: &System,
+    derivation: Derivation,
+) -> Result<Equations, MechError> {
     let mut s = Skeleton::new(system, Form::Working)?;
     let energies = s.energies(system)?;
     let generalized = s.generalized_forces(&energies.loads);
@@ -81,7 +96,7 @@ fn working(system: &System) -> Result<Equations, MechError> {
         &generalized,
         &state,
     );
-    s.finish(mass_matrix, forcing, generalized, energies, Derivation::Lagrange(Vec::new()))
+    s.finish(mass_matrix, forcing, generalized, energies, derivation)
 }
 
 type Canonical = (Vec<Vec<Id>>, Vec<Id>, Vec<Id>, crate::skeleton::Energies, Vec<LagrangeTerms>);

@@ -55,6 +55,7 @@ mod energy;
 mod equations;
 mod error;
 mod inertial;
+mod kane;
 mod kinematics;
 mod lagrange;
 mod newton;
@@ -71,6 +72,7 @@ pub use equations::{
     Method, PointForce,
 };
 pub use error::MechError;
+pub use kane::{KaneBody, KaneTerms, kane};
 pub use kinematics::{CheckKind, Constraint, PointCheck, check_constraints};
 pub use lagrange::{lagrange, lagrange_in};
 pub use newton::{

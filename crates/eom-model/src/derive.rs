@@ -28,6 +28,7 @@ pub fn derive(system: &System, method: Method, path: &str) -> Result<Equations, 
     let derived = match method {
         Method::Lagrange => eom_mech::lagrange(system),
         Method::Newton => eom_mech::newton(system),
+        Method::Kane => eom_mech::kane(system),
     };
     derived.map_err(|e| located(system, path, e))
 }

@@ -62,12 +62,19 @@ pub fn json_both(l: &Equations, n: &Equations, a: &Agreement) -> Value {
     for key in ["reactions", "reactions_of", "friction"] {
         out[key] = newton[key].clone();
     }
+    out["agreement"] = agreement(a);
+    out
+}
+
+/// A verdict as JSON: `equal`, the proof's `method`, its `points` and `error_log2`, and
+/// the `differences`.
+fn agreement(a: &Agreement) -> Value {
     let (method, points) = match a.method {
         eom_sym::Method::Canonical => ("canonical", Value::Null),
         eom_sym::Method::Randomized { draws, .. } => ("randomized", json!(draws)),
         eom_sym::Method::Numeric { points } => ("numeric", json!(points)),
     };
-    out["agreement"] = json!({
+    let mut out = json!({
         "equal": a.equal,
         "method": method,
         "points": points,
@@ -76,7 +83,32 @@ pub fn json_both(l: &Equations, n: &Equations, a: &Agreement) -> Value {
     if let eom_sym::Method::Randomized { error_log2, .. } = a.method
         && error_log2 != i32::MIN
     {
-        out["agreement"]["error_log2"] = json!(error_log2);
+        out["error_log2"] = json!(error_log2);
     }
     out
+}
+
+/// Every derivation that applies: `"method": "all"`, each derivation's object under
+/// `derivations` (in order, the first Lagrange's), and under `agreement` each later one's
+/// verdict against the first, with its `method` named as `with`; under `not_applicable`
+/// each method that does not apply, and why.
+pub fn json_all(all: &[Equations], verdicts: &[Agreement], skipped: &[crate::Skipped]) -> Value {
+    let derivations: Vec<Value> = all.iter().map(json).collect();
+    let agreements: Vec<Value> = all[1..]
+        .iter()
+        .zip(verdicts)
+        .map(|(eq, a)| {
+            let mut v = agreement(a);
+            v["with"] = json!(eq.method().name());
+            v
+        })
+        .collect();
+    let skipped: serde_json::Map<String, Value> =
+        skipped.iter().map(|(m, why)| (m.name().to_string(), json!(why))).collect();
+    json!({
+        "method": "all",
+        "derivations": derivations,
+        "agreement": agreements,
+        "not_applicable": skipped,
+    })
 }

@@ -11,11 +11,12 @@
 mod display;
 mod doc;
 mod json;
+mod kane;
 mod newton;
 mod steps;
 mod text;
 
-pub use json::{json, json_both};
+pub use json::{json, json_all, json_both};
 
 use eom_mech::{Agreement, Equations, Method};
 
@@ -24,6 +25,7 @@ fn document(eq: &Equations) -> doc::Document {
     match eq.method() {
         Method::Lagrange => steps::lagrange_document(eq),
         Method::Newton => newton::newton_document(eq),
+        Method::Kane => kane::kane_document(eq),
     }
 }
 
@@ -32,11 +34,15 @@ fn document(eq: &Equations) -> doc::Document {
 pub fn text(eq: &Equations) -> String {
     let eq = &display::displayed(eq);
     let mut out = text::text(eq);
-    if eq.method() == Method::Newton {
-        // After the title line: how the equations were derived.
-        let at = out.find('\n').map_or(out.len(), |k| k + 1);
-        out.insert_str(at, "# by Newton–Euler: free bodies, reactions eliminated\n");
-        out.push_str(&newton::text_extra(eq));
+    // After the title line: how the equations were derived.
+    let at = out.find('\n').map_or(out.len(), |k| k + 1);
+    match eq.method() {
+        Method::Newton => {
+            out.insert_str(at, "# by Newton–Euler: free bodies, reactions eliminated\n");
+            out.push_str(&newton::text_extra(eq));
+        }
+        Method::Kane => out.insert_str(at, "# by Kane's method: F_r + F_r* = 0, u = dot(q)\n"),
+        Method::Lagrange => {}
     }
     out
 }
@@ -73,4 +79,32 @@ pub fn markdown_both(l: &Equations, n: &Equations, a: &Agreement) -> String {
 pub fn latex_both(l: &Equations, n: &Equations, a: &Agreement) -> String {
     let (l, n) = (&display::displayed(l), &display::displayed(n));
     newton::both_document(l, n, a).to_latex()
+}
+
+/// A method that does not apply to a model, and why.
+pub type Skipped = (Method, String);
+
+/// Every derivation that applies (Lagrange's first), how each later one compares with
+/// it, and the methods that do not apply and why, as text.
+pub fn text_all(all: &[Equations], verdicts: &[Agreement], skipped: &[Skipped]) -> String {
+    let mut out: Vec<String> = all.iter().map(text).collect();
+    for (eq, a) in all[1..].iter().zip(verdicts) {
+        out.push(format!("# {}", newton::verdict_between(a, all[0].method(), eq.method())));
+    }
+    for (m, why) in skipped {
+        out.push(format!("# {} does not apply: {why}", newton::method_title(*m)));
+    }
+    format!("{}\n", out.join("\n"))
+}
+
+/// Every derivation that applies, as one Markdown document.
+pub fn markdown_all(all: &[Equations], verdicts: &[Agreement], skipped: &[Skipped]) -> String {
+    let shown: Vec<Equations> = all.iter().map(|eq| display::displayed(eq).into_owned()).collect();
+    kane::all_document(&shown, verdicts, skipped).to_markdown()
+}
+
+/// Every derivation that applies, as one LaTeX document.
+pub fn latex_all(all: &[Equations], verdicts: &[Agreement], skipped: &[Skipped]) -> String {
+    let shown: Vec<Equations> = all.iter().map(|eq| display::displayed(eq).into_owned()).collect();
+    kane::all_document(&shown, verdicts, skipped).to_latex()
 }

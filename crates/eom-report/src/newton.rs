@@ -116,7 +116,7 @@ pub(crate) fn newton_document(eq: &Equations) -> Document {
 }
 
 /// The Newton–Euler sections proper (after the shared preamble).
-fn newton_blocks(d: &mut Document, eq: &Equations) {
+pub(crate) fn newton_blocks(d: &mut Document, eq: &Equations) {
     let sys = &eq.system;
     let ex = &sys.exprs;
     let Some(nt) = eq.newton_terms() else {
@@ -416,7 +416,9 @@ fn reactions_section(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
 }
 
 /// The verdict of comparing Lagrange and Newton–Euler, in words.
-pub(crate) fn verdict(a: &Agreement) -> String {
+/// The verdict of comparing the derivations of methods `a` and `b`, one sentence.
+pub(crate) fn verdict_between(a: &Agreement, x: eom_mech::Method, y: eom_mech::Method) -> String {
+    let (x, y) = (method_title(x), method_title(y));
     let how = match a.method {
         eom_sym::Method::Canonical => "by canonical form, entry by entry (a proof)".to_string(),
         eom_sym::Method::Randomized { draws, error_log2 } => format!(
@@ -432,10 +434,24 @@ pub(crate) fn verdict(a: &Agreement) -> String {
         ),
     };
     if a.equal {
-        format!("Lagrange and Newton–Euler agree: M and F are equal, {how}.")
+        format!("{x} and {y} agree: M and F are equal, {how}.")
     } else {
-        format!("Lagrange and Newton–Euler differ in {}, decided {how}.", a.differences.join(", "))
+        format!("{x} and {y} differ in {}, decided {how}.", a.differences.join(", "))
     }
+}
+
+/// A method's name in a sentence.
+pub(crate) fn method_title(m: eom_mech::Method) -> &'static str {
+    match m {
+        eom_mech::Method::Lagrange => "Lagrange",
+        eom_mech::Method::Newton => "Newton–Euler",
+        eom_mech::Method::Kane => "Kane's method",
+    }
+}
+
+/// The verdict of comparing Lagrange and Newton–Euler, one sentence.
+pub(crate) fn verdict(a: &Agreement) -> String {
+    verdict_between(a, eom_mech::Method::Lagrange, eom_mech::Method::Newton)
 }
 
 /// Both derivations in one document, and the verdict.

@@ -33,10 +33,96 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     let ex = &sys.exprs;
     let q: Vec<String> = sys.coordinates.iter().map(|c| ex.symbol_latex(c.symbol)).collect();
     let qd: Vec<String> = eq.state.speeds.iter().map(|&s| ex.symbol_latex(s)).collect();
+    let mut d = head(eq, "Derivation by Lagrange's equations");
+
+    d.heading("Kinetic energy");
+    d.para("$K = \\sum_b \\tfrac12 m_b\\, \\dot{\\boldsymbol{r}}_b^2 + \\tfrac12 \\Theta_b\\, \\omega_b^2$ (eq. 12):".to_string());
+    let mut lines: Vec<String> = eq
+        .bodies
+        .iter()
+        .map(|b| format!("K{} &= {}", sub(&b.name), tex(ex, b.kinetic_energy)))
+        .collect();
+    lines.push(format!("K &= {}", tex(ex, eq.kinetic_energy)));
+    d.math(lines);
+
+    d.heading("Potential energy");
+    d.para("Gravity, $\\Pi_b = -m_b\\, \\boldsymbol{g} \\cdot \\boldsymbol{r}_b$, and springs (eq. 11):".to_string());
+    let mut lines: Vec<String> = eq
+        .bodies
+        .iter()
+        .filter(|b| !ex.is_zero(b.potential_energy))
+        .map(|b| format!("\\Pi{} &= {}", sub(&b.name), tex(ex, b.potential_energy)))
+        .collect();
+    for l in &eq.loads {
+        if let Some(p) = l.potential {
+            lines.push(format!("\\Pi{} &= {}", sub(&l.name), tex(ex, p)));
+        }
+    }
+    lines.push(format!("\\Pi &= {}", tex(ex, eq.potential_energy)));
+    d.math(lines);
+
+    d.heading("Generalized forces");
+    d.para("By virtual work, $Q_i = \\sum_k \\boldsymbol{F}_k^\\mathsf{T} \\frac{\\partial \\boldsymbol{r}_k}{\\partial q_i} + \\sum_j \\tau_j \\frac{\\partial \\theta_j}{\\partial q_i}$ (eq. 10); reaction forces of ideal constraints do no virtual work.".to_string());
+    for l in &eq.loads {
+        load_section(&mut d, ex, l, &q, &qd);
+    }
+    if eq.loads.len() != 1 {
+        let lines = q
+            .iter()
+            .zip(&eq.generalized_forces)
+            .map(|(qi, &f)| format!("Q_{{{qi}}} &= {}", tex(ex, f)))
+            .collect();
+        d.para("In total:".to_string());
+        d.math(lines);
+    }
+
+    d.heading("Lagrange's equations");
+    if eq.form == eom_mech::Form::Working {
+        d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9). These equations are too large for the canonical form, so their terms are not written out one by one: $M$ and $F$ follow from the bodies' velocities and accelerations, $\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} = \\sum_b m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial \\dot q_i} + \\Theta_b\\, \\ddot\\theta_b \\frac{\\partial \\dot\\theta_b}{\\partial \\dot q_i}$, kept as they are built (the working form).".to_string());
+    } else {
+        d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9), term by term:".to_string());
+    }
+    for (i, t) in eq.lagrange_terms().unwrap_or_default().iter().enumerate() {
+        d.para(format!("For ${}$:", q[i]));
+        let mut lines = vec![
+            format!("\\frac{{\\partial K}}{{\\partial {}}} &= {}", qd[i], tex(ex, t.dk_dqd)),
+            format!(
+                "\\frac{{d}}{{dt}} \\frac{{\\partial K}}{{\\partial {}}} &= {}",
+                qd[i],
+                tex(ex, t.ddt_dk_dqd)
+            ),
+            format!("\\frac{{\\partial K}}{{\\partial {}}} &= {}", q[i], tex(ex, t.dk_dq)),
+            format!("\\frac{{\\partial \\Pi}}{{\\partial {}}} &= {}", q[i], tex(ex, t.dpi_dq)),
+            format!("Q_{{{}}} &= {}", q[i], tex(ex, t.generalized_force)),
+        ];
+        let row: Vec<String> = (0..eq.dof())
+            .filter(|&j| !ex.is_zero(eq.mass_matrix[i][j]))
+            .map(|j| {
+                format!(
+                    "\\left({}\\right) {}",
+                    tex(ex, eq.mass_matrix[i][j]),
+                    ex.symbol_latex(eq.state.speed_rates[j])
+                )
+            })
+            .collect();
+        lines.push(format!("{} &= {}", row.join(" + "), tex(ex, eq.forcing[i])));
+        d.math(lines);
+    }
+
+    equations_of_motion(&mut d, eq);
+    d
+}
+
+/// The title, and what every derivation starts from: parameters, coordinates and inputs,
+/// definitions, loads, positions and velocities; `how` names the method.
+pub(crate) fn head(eq: &Equations, how: &str) -> Document {
+    let sys = &eq.system;
+    let ex = &sys.exprs;
+    let q: Vec<String> = sys.coordinates.iter().map(|c| ex.symbol_latex(c.symbol)).collect();
     let mut d = Document { title: format!("{} (`{}`)", sys.title, sys.name), blocks: Vec::new() };
 
     d.para(format!(
-        "Derivation by Lagrange's equations. The generalized coordinates are {}; the state is $[q, \\dot q]$.",
+        "{how}. The generalized coordinates are {}; the state is $[q, \\dot q]$.",
         list(&q.iter().map(|s| format!("${s}$")).collect::<Vec<_>>())
     ));
 
@@ -122,80 +208,13 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     }
     d.math(lines);
 
-    d.heading("Kinetic energy");
-    d.para("$K = \\sum_b \\tfrac12 m_b\\, \\dot{\\boldsymbol{r}}_b^2 + \\tfrac12 \\Theta_b\\, \\omega_b^2$ (eq. 12):".to_string());
-    let mut lines: Vec<String> = eq
-        .bodies
-        .iter()
-        .map(|b| format!("K{} &= {}", sub(&b.name), tex(ex, b.kinetic_energy)))
-        .collect();
-    lines.push(format!("K &= {}", tex(ex, eq.kinetic_energy)));
-    d.math(lines);
+    d
+}
 
-    d.heading("Potential energy");
-    d.para("Gravity, $\\Pi_b = -m_b\\, \\boldsymbol{g} \\cdot \\boldsymbol{r}_b$, and springs (eq. 11):".to_string());
-    let mut lines: Vec<String> = eq
-        .bodies
-        .iter()
-        .filter(|b| !ex.is_zero(b.potential_energy))
-        .map(|b| format!("\\Pi{} &= {}", sub(&b.name), tex(ex, b.potential_energy)))
-        .collect();
-    for l in &eq.loads {
-        if let Some(p) = l.potential {
-            lines.push(format!("\\Pi{} &= {}", sub(&l.name), tex(ex, p)));
-        }
-    }
-    lines.push(format!("\\Pi &= {}", tex(ex, eq.potential_energy)));
-    d.math(lines);
-
-    d.heading("Generalized forces");
-    d.para("By virtual work, $Q_i = \\sum_k \\boldsymbol{F}_k^\\mathsf{T} \\frac{\\partial \\boldsymbol{r}_k}{\\partial q_i} + \\sum_j \\tau_j \\frac{\\partial \\theta_j}{\\partial q_i}$ (eq. 10); reaction forces of ideal constraints do no virtual work.".to_string());
-    for l in &eq.loads {
-        load_section(&mut d, ex, l, &q, &qd);
-    }
-    if eq.loads.len() != 1 {
-        let lines = q
-            .iter()
-            .zip(&eq.generalized_forces)
-            .map(|(qi, &f)| format!("Q_{{{qi}}} &= {}", tex(ex, f)))
-            .collect();
-        d.para("In total:".to_string());
-        d.math(lines);
-    }
-
-    d.heading("Lagrange's equations");
-    if eq.form == eom_mech::Form::Working {
-        d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9). These equations are too large for the canonical form, so their terms are not written out one by one: $M$ and $F$ follow from the bodies' velocities and accelerations, $\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} = \\sum_b m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial \\dot q_i} + \\Theta_b\\, \\ddot\\theta_b \\frac{\\partial \\dot\\theta_b}{\\partial \\dot q_i}$, kept as they are built (the working form).".to_string());
-    } else {
-        d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9), term by term:".to_string());
-    }
-    for (i, t) in eq.lagrange_terms().unwrap_or_default().iter().enumerate() {
-        d.para(format!("For ${}$:", q[i]));
-        let mut lines = vec![
-            format!("\\frac{{\\partial K}}{{\\partial {}}} &= {}", qd[i], tex(ex, t.dk_dqd)),
-            format!(
-                "\\frac{{d}}{{dt}} \\frac{{\\partial K}}{{\\partial {}}} &= {}",
-                qd[i],
-                tex(ex, t.ddt_dk_dqd)
-            ),
-            format!("\\frac{{\\partial K}}{{\\partial {}}} &= {}", q[i], tex(ex, t.dk_dq)),
-            format!("\\frac{{\\partial \\Pi}}{{\\partial {}}} &= {}", q[i], tex(ex, t.dpi_dq)),
-            format!("Q_{{{}}} &= {}", q[i], tex(ex, t.generalized_force)),
-        ];
-        let row: Vec<String> = (0..eq.dof())
-            .filter(|&j| !ex.is_zero(eq.mass_matrix[i][j]))
-            .map(|j| {
-                format!(
-                    "\\left({}\\right) {}",
-                    tex(ex, eq.mass_matrix[i][j]),
-                    ex.symbol_latex(eq.state.speed_rates[j])
-                )
-            })
-            .collect();
-        lines.push(format!("{} &= {}", row.join(" + "), tex(ex, eq.forcing[i])));
-        d.math(lines);
-    }
-
+/// The result: `M`, `F`, `B` and `R`.
+pub(crate) fn equations_of_motion(d: &mut Document, eq: &Equations) {
+    let sys = &eq.system;
+    let ex = &sys.exprs;
     d.heading("Equations of motion");
     let qdd: Vec<String> = eq.state.speed_rates.iter().map(|&s| ex.symbol_latex(s)).collect();
     d.para(format!(
@@ -215,7 +234,6 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
         lines.push(format!("R &= {}", tex(ex, eq.dissipation)));
     }
     d.math(lines);
-    d
 }
 
 /// The physical assumption a load encodes, in words.
@@ -256,7 +274,13 @@ fn assumption(ex: &Exprs, l: &LoadTerms) -> String {
     }
 }
 
-fn load_section(d: &mut Document, ex: &Exprs, l: &LoadTerms, q: &[String], qd: &[String]) {
+pub(crate) fn load_section(
+    d: &mut Document,
+    ex: &Exprs,
+    l: &LoadTerms,
+    q: &[String],
+    qd: &[String],
+) {
     let qlines = |prefix: &dyn Fn(usize) -> String| -> Vec<String> {
         (0..q.len())
             .map(|i| format!("Q_{{{}}} &= {} = {}", q[i], prefix(i), tex(ex, l.generalized[i])))

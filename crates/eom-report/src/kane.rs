@@ -1,0 +1,139 @@
+//! The derivation by Kane's method, step by step: partial velocities, accelerations, the
+//! generalized active forces `F_r` and inertia forces `F_r*`, and `F_r + F_r* = 0`.
+
+use eom_mech::{Agreement, Equations, Method};
+
+use crate::doc::Document;
+use crate::steps::{equations_of_motion, head, load_section, sub, tex, vector};
+
+pub(crate) fn kane_document(eq: &Equations) -> Document {
+    let mut d = head(eq, "Derivation by Kane's method, with the generalized speeds $u = \\dot q$");
+    kane_blocks(&mut d, eq);
+    equations_of_motion(&mut d, eq);
+    d
+}
+
+/// Kane's steps, from the partial velocities to `F_r + F_r* = 0`.
+pub(crate) fn kane_blocks(d: &mut Document, eq: &Equations) {
+    let sys = &eq.system;
+    let ex = &sys.exprs;
+    let q: Vec<String> = sys.coordinates.iter().map(|c| ex.symbol_latex(c.symbol)).collect();
+    let u: Vec<String> = eq.state.speeds.iter().map(|&s| ex.symbol_latex(s)).collect();
+    let terms = eq.kane_terms().filter(|t| !t.active.is_empty());
+    let Some(terms) = terms else {
+        d.heading("Kane's equations");
+        d.para("$F_r + F_r^* = 0$ with $F_r = \\sum_k \\boldsymbol{F}_k \\cdot \\frac{\\partial \\boldsymbol{v}_k}{\\partial u_r} + \\sum_j \\tau_j \\frac{\\partial \\omega_j}{\\partial u_r}$ and $F_r^* = -\\sum_b \\left(m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial u_r} + \\Theta_b\\, \\dot\\omega_b \\frac{\\partial \\omega_b}{\\partial u_r}\\right)$. These equations are too large for the canonical form, so their terms are not written out one by one: $M$ and $F$ are built from the partial velocities as they are (the working form).".to_string());
+        return;
+    };
+
+    d.heading("Partial velocities");
+    d.para("The velocity of each centre of mass and each angular velocity are linear in the speeds; their coefficients are the partial velocities $\\partial \\dot{\\boldsymbol{r}}_b / \\partial u_r$ and partial angular velocities $\\partial \\omega_b / \\partial u_r$ (those that are zero are left out):".to_string());
+    let mut lines = Vec::new();
+    for b in &terms.bodies {
+        for (r, pv) in b.partial_velocities.iter().enumerate() {
+            if pv.iter().all(|&e| ex.is_zero(e)) {
+                continue;
+            }
+            lines.push(format!(
+                "\\frac{{\\partial \\dot{{\\boldsymbol{{r}}}}{}}}{{\\partial {}}} &= {}",
+                sub(&b.name),
+                u[r],
+                vector(ex, pv)
+            ));
+        }
+        for (r, &pw) in b.partial_angular_velocities.iter().flatten().enumerate() {
+            if !ex.is_zero(pw) {
+                lines.push(format!(
+                    "\\frac{{\\partial \\omega{}}}{{\\partial {}}} &= {}",
+                    sub(&b.name),
+                    u[r],
+                    tex(ex, pw)
+                ));
+            }
+        }
+    }
+    d.math(lines);
+
+    d.heading("Accelerations");
+    let mut lines = Vec::new();
+    for b in &terms.bodies {
+        lines.push(format!(
+            "\\ddot{{\\boldsymbol{{r}}}}{} &= {}",
+            sub(&b.name),
+            vector(ex, &b.acceleration)
+        ));
+        if let Some(a) = b.angular_acceleration {
+            lines.push(format!("\\dot\\omega{} &= {}", sub(&b.name), tex(ex, a)));
+        }
+    }
+    d.math(lines);
+
+    d.heading("Generalized active forces");
+    d.para("$F_r = \\sum_k \\boldsymbol{F}_k \\cdot \\frac{\\partial \\boldsymbol{v}_k}{\\partial u_r} + \\sum_j \\tau_j \\frac{\\partial \\omega_j}{\\partial u_r} + \\sum_b m_b\\, \\boldsymbol{g} \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial u_r} - \\frac{\\partial \\Pi_\\mathrm{springs}}{\\partial q_r}$: each load's contribution is its virtual work per speed, as in eq. (10) with $u = \\dot q$ (so its part of $F_r$ is $Q_r$), and gravity acts at each centre of mass. Reaction forces of ideal constraints contribute nothing.".to_string());
+    for l in &eq.loads {
+        load_section(d, ex, l, &q, &u);
+    }
+    let lines = q.iter().zip(&terms.active).map(|(qr, &f)| format!("F_{{{qr}}} &= {}", tex(ex, f)));
+    d.para("In total, with gravity:".to_string());
+    d.math(lines.collect());
+
+    d.heading("Generalized inertia forces");
+    d.para("$F_r^* = -\\sum_b \\left(m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial u_r} + \\Theta_b\\, \\dot\\omega_b \\frac{\\partial \\omega_b}{\\partial u_r}\\right)$:".to_string());
+    let lines =
+        q.iter().zip(&terms.inertia).map(|(qr, &f)| format!("F^*_{{{qr}}} &= {}", tex(ex, f)));
+    d.math(lines.collect());
+
+    d.heading("Kane's equations");
+    d.para("$F_r + F_r^* = 0$ for every speed (subscripts name the coordinate whose rate the speed is), that is, row by row:".to_string());
+    let mut lines = Vec::new();
+    for i in 0..eq.dof() {
+        let row: Vec<String> = (0..eq.dof())
+            .filter(|&j| !ex.is_zero(eq.mass_matrix[i][j]))
+            .map(|j| {
+                format!(
+                    "\\left({}\\right) {}",
+                    tex(ex, eq.mass_matrix[i][j]),
+                    ex.symbol_latex(eq.state.speed_rates[j])
+                )
+            })
+            .collect();
+        lines.push(format!("{} &= {}", row.join(" + "), tex(ex, eq.forcing[i])));
+    }
+    d.math(lines);
+}
+
+/// Every derivation that applies in one document: Lagrange's step by step, then the steps
+/// particular to each other method, and how each compares with Lagrange's.
+pub(crate) fn all_document(
+    all: &[Equations],
+    verdicts: &[Agreement],
+    skipped: &[crate::Skipped],
+) -> Document {
+    let mut d = crate::steps::lagrange_document(&all[0]);
+    for eq in &all[1..] {
+        match eq.method() {
+            Method::Newton => {
+                d.heading("Newton–Euler");
+                d.para("The same system by Newton–Euler: the free bodies, the reactions of the joints and contacts, their elimination.".to_string());
+                crate::newton::newton_blocks(&mut d, eq);
+            }
+            Method::Kane => {
+                d.heading("Kane's method");
+                d.para(
+                    "The same system by Kane's method, with the generalized speeds $u = \\dot q$."
+                        .to_string(),
+                );
+                kane_blocks(&mut d, eq);
+            }
+            Method::Lagrange => {}
+        }
+    }
+    d.heading("Comparison");
+    for (eq, a) in all[1..].iter().zip(verdicts) {
+        d.para(crate::newton::verdict_between(a, all[0].method(), eq.method()));
+    }
+    for (m, why) in skipped {
+        d.para(format!("{} does not apply: {why}", crate::newton::method_title(*m)));
+    }
+    d
+}
