@@ -209,6 +209,29 @@ fn malformed_and_pathological_models_end_cleanly() {
         std::fs::write(&path, text).expect("writes");
         check(&path, &mut failures);
     }
+    // Past a bound, the error points at the expression that weighs most (issue 16.2):
+    // Newton–Euler's on the chain of squares, code generation's on the product of thirty
+    // cosines in every position.
+    for (name, args) in [
+        ("definition_squares", vec!["derive", "--method", "newton"]),
+        ("product_of_thirty_cosines", vec!["codegen"]),
+    ] {
+        let path = dir.join(format!("{name}.toml"));
+        let mut all = args.clone();
+        all.push(path.to_str().expect("utf-8"));
+        let (code, err, _) = run(&all);
+        let at = format!("{name}.toml:");
+        let located = err.lines().next().is_some_and(|l| {
+            l.split_once(&at).is_some_and(|(_, rest)| {
+                let mut parts = rest.splitn(3, ':');
+                parts.next().is_some_and(|n| n.parse::<usize>().is_ok())
+                    && parts.next().is_some_and(|n| n.parse::<usize>().is_ok())
+            })
+        });
+        if code != Some(1) || !located || !err.contains("weighs most") {
+            failures.push(format!("eom {} {name}: not located: {code:?} {err}", args.join(" ")));
+        }
+    }
     let mut malformed: Vec<PathBuf> = std::fs::read_dir(root().join("tests/malformed"))
         .expect("the corpus")
         .map(|e| e.expect("an entry").path())

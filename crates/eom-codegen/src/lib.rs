@@ -151,11 +151,19 @@ pub fn generate_with_stats(
     let (source, stats, cuts) = module::module(eq, opts);
     // The formatter holds some sixty times the source in memory.
     if source.len() > MAX_SOURCE_BYTES {
-        return Err(CodegenError::TooLong {
+        let e = CodegenError::TooLong {
             model: eq.system.name.clone(),
             bytes: source.len(),
             jacobians: opts.jacobians,
             limit: MAX_SOURCE_BYTES,
+        };
+        // At the expression of the file that weighs most, where one does (a product of
+        // thirty cosines in every position), else naming the model (a long chain).
+        let located = eom_mech::largest_canonical(&eq.system, eom_mech::LOCATE_BUDGET)
+            .and_then(|at| eom_model::at_expression(&eq.system, &e.to_string(), &at));
+        return Err(match located {
+            Some(m) => CodegenError::Model(eom_model::DeriveError::Model(m)),
+            None => e,
         });
     }
     let formatted = format::format(&source, &cuts)?;

@@ -80,7 +80,7 @@ pub use newton::{
     NewtonTerms, Reaction, ReactionAxis, ReducedEquation, Substitution, newton,
 };
 pub use shape::{Part, Shape};
-pub use source::{Largest, Source, largest_canonical};
+pub use source::{LOCATE_BUDGET, Largest, Source, largest_canonical};
 pub use state::{Block, State};
 pub use system::{
     Body, Contact, ContactKind, Definition, Joint, JointKind, Load, LoadKind, Parameter, Quantity,

@@ -10,12 +10,20 @@ use eom_sym::Id;
 /// The text a system was loaded from, and where in it each of its expressions is written.
 #[derive(Clone, Debug, Default)]
 pub struct Source {
+    /// The file's path as given, which diagnostics name.
+    pub path: String,
     /// The text (a model file's contents).
     pub text: Arc<str>,
     /// Every expression as parsed (a definition's value, a body's position, a load's
     /// force …) with the byte range of its string in `text`, in file order.
     pub spans: Vec<(Id, Range<usize>)>,
 }
+
+/// The work [`largest_canonical`] may take, in products of terms: a sixth of Newton–Euler's
+/// bound on canonical forms, a few tenths of a second at most (at 600 000 the scan of
+/// thirty products of thirty cosines took 2 s of the 4.5 s that code generation needed to
+/// refuse them).
+pub const LOCATE_BUDGET: u64 = 100_000;
 
 /// The expression of a system whose canonical form alone costs the most work.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -36,25 +36,37 @@ pub fn derive(system: &System, method: Method, path: &str) -> Result<Equations, 
 /// A derivation's error, as a diagnostic at the expression it names when the system was
 /// loaded from a file and the error names one.
 fn located(system: &System, path: &str, e: MechError) -> DeriveError {
-    let (Some(source), MechError::TooLarge { at: Some(at), .. }) = (&system.source, &e) else {
-        return DeriveError::Mech { path: path.to_string(), source: Box::new(e) };
-    };
+    if let MechError::TooLarge { at: Some(at), .. } = &e
+        && let Some(mut located) = at_expression(system, &e.to_string(), at)
+    {
+        located.path = path.to_string();
+        return DeriveError::Model(located);
+    }
+    DeriveError::Mech { path: path.to_string(), source: Box::new(e) }
+}
+
+/// `message` as a diagnostic at the expression `at` of a system loaded from a file (its
+/// [`eom_mech::Source`]), with why that expression: it weighs most in canonical form.
+/// `None` for a system built in code.
+pub fn at_expression(system: &System, message: &str, at: &eom_mech::Largest) -> Option<ModelError> {
+    let source = system.source.as_ref()?;
     let why = if at.exceeds {
         format!(
-            "its canonical form alone takes more than the bound ({} products of terms)",
+            "its canonical form alone passed the bound of the search for it ({} products of \
+             terms before it stopped)",
             at.work
         )
     } else {
         format!(
-            "its canonical form is the largest of the model's expressions ({} products of terms \
-             alone), and the method multiplies it further",
+            "its canonical form alone takes {} products of terms, the most of any expression \
+             of the model, and what failed is built on it",
             at.work
         )
     };
-    let diagnostic = Diagnostic::new(format!("{e}"), at.span.clone())
+    let diagnostic = Diagnostic::new(message, at.span.clone())
         .help(format!("this expression weighs most: {why}"));
-    DeriveError::Model(ModelError {
-        path: path.to_string(),
+    Some(ModelError {
+        path: source.path.clone(),
         text: source.text.to_string(),
         diagnostics: vec![diagnostic],
     })

@@ -16,7 +16,7 @@ mod raw;
 pub mod units;
 mod write;
 
-pub use derive::{DeriveError, derive, derive_file, derive_str};
+pub use derive::{DeriveError, at_expression, derive, derive_file, derive_str};
 pub use diag::{Diagnostic, ModelError, line_col};
 pub use load::{load_file, load_str};
 pub use write::{chain_file, chain_file_in, to_toml};

@@ -75,7 +75,7 @@ pub(crate) fn too_large() -> MechError {
 fn locate(e: MechError, system: &System) -> MechError {
     match e {
         MechError::TooLarge { method, what, budget, hint, at: None } => {
-            let at = crate::largest_canonical(system, CANONICAL_BUDGET);
+            let at = crate::largest_canonical(system, crate::LOCATE_BUDGET);
             MechError::TooLarge { method, what, budget, hint, at }
         }
         e => e,

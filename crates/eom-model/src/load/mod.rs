@@ -39,7 +39,8 @@ pub fn load_str(source: &str, path: &str) -> Result<System, ModelError> {
     loader.run(&raw);
     if loader.diags.is_empty() {
         let spans = std::mem::take(&mut loader.spans);
-        loader.sys.source = Some(eom_mech::Source { text: source.into(), spans });
+        loader.sys.source =
+            Some(eom_mech::Source { path: path.to_string(), text: source.into(), spans });
         Ok(loader.sys)
     } else {
         loader.diags.sort_by_key(|d| (d.span.start, d.span.end));
