@@ -4,7 +4,7 @@
 use eom_mech::{Agreement, Equations, Method};
 
 use crate::doc::Document;
-use crate::steps::{equations_of_motion, head, load_section, sub, tex, vector};
+use crate::steps::{equations_of_motion, head, load_section, row_equation, sub, tex, vector};
 
 pub(crate) fn kane_document(eq: &Equations) -> Document {
     let mut d = head(eq, "Derivation by Kane's method, with the generalized speeds $u = \\dot q$");
@@ -85,21 +85,7 @@ pub(crate) fn kane_blocks(d: &mut Document, eq: &Equations) {
 
     d.heading("Kane's equations");
     d.para("$F_r + F_r^* = 0$ for every speed (subscripts name the coordinate whose rate the speed is), that is, row by row:".to_string());
-    let mut lines = Vec::new();
-    for i in 0..eq.dof() {
-        let row: Vec<String> = (0..eq.dof())
-            .filter(|&j| !ex.is_zero(eq.mass_matrix[i][j]))
-            .map(|j| {
-                format!(
-                    "\\left({}\\right) {}",
-                    tex(ex, eq.mass_matrix[i][j]),
-                    ex.symbol_latex(eq.state.speed_rates[j])
-                )
-            })
-            .collect();
-        lines.push(format!("{} &= {}", row.join(" + "), tex(ex, eq.forcing[i])));
-    }
-    d.math(lines);
+    d.math((0..eq.dof()).map(|i| row_equation(eq, i)).collect());
 }
 
 /// Every derivation that applies in one document: Lagrange's step by step, then the steps

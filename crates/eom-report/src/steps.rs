@@ -95,17 +95,7 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
             format!("\\frac{{\\partial \\Pi}}{{\\partial {}}} &= {}", q[i], tex(ex, t.dpi_dq)),
             format!("Q_{{{}}} &= {}", q[i], tex(ex, t.generalized_force)),
         ];
-        let row: Vec<String> = (0..eq.dof())
-            .filter(|&j| !ex.is_zero(eq.mass_matrix[i][j]))
-            .map(|j| {
-                format!(
-                    "\\left({}\\right) {}",
-                    tex(ex, eq.mass_matrix[i][j]),
-                    ex.symbol_latex(eq.state.speed_rates[j])
-                )
-            })
-            .collect();
-        lines.push(format!("{} &= {}", row.join(" + "), tex(ex, eq.forcing[i])));
+        lines.push(row_equation(eq, i));
         d.math(lines);
     }
 
@@ -234,6 +224,22 @@ pub(crate) fn equations_of_motion(d: &mut Document, eq: &Equations) {
         lines.push(format!("R &= {}", tex(ex, eq.dissipation)));
     }
     d.math(lines);
+}
+
+/// Row `i` of `M u̇ = F` as one aligned line, the zero entries of `M` left out.
+pub(crate) fn row_equation(eq: &Equations, i: usize) -> String {
+    let ex = &eq.system.exprs;
+    let row: Vec<String> = (0..eq.dof())
+        .filter(|&j| !ex.is_zero(eq.mass_matrix[i][j]))
+        .map(|j| {
+            format!(
+                "\\left({}\\right) {}",
+                tex(ex, eq.mass_matrix[i][j]),
+                ex.symbol_latex(eq.state.speed_rates[j])
+            )
+        })
+        .collect();
+    format!("{} &= {}", row.join(" + "), tex(ex, eq.forcing[i]))
 }
 
 /// The physical assumption a load encodes, in words.
