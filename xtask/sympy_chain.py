@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""SymPy's LagrangesMethod on the chains of `eom model chain`, for `cargo xtask bench-sympy`.
+"""SymPy's LagrangesMethod or KanesMethod on the chains of `eom model chain`, for
+`cargo xtask bench-sympy`.
 
-    python3 xtask/sympy_chain.py LINKS cart|wheel [absolute|relative]
+    python3 xtask/sympy_chain.py LINKS cart|wheel [absolute|relative] [lagrange|kane]
 
 The chain is written exactly as eom's (crates/eom-mech/src/chain.rs): the base at (x, 0)
 -- a cart (a particle of mass m_c driven by a horizontal force F), or a wheel (mass m_w,
@@ -16,8 +17,14 @@ angle relative to link i-1 (link 1's from the upward vertical), and link i's fra
 oriented by its absolute angle a_i = q_1 + ... + q_i, written as that sum, just as eom's
 model file defines a_i.
 
+By Kane's method the speeds are the coordinates' rates, u_x = x' and u_i = q_i' (or
+theta_i'), as eom's: each link's frame gets its angular velocity and each point its
+velocity by `v2pt_theory` in those speeds, gravity is a force -m_i g at each centre, and
+`KanesMethod.kanes_equations` gives M and F in the speeds' rates.
+
 Prints one JSON line as soon as the derivation is done ("derive_s": bodies, Lagrangian,
-LagrangesMethod.form_lagranges_equations, mass_matrix and forcing), then a second one with
+LagrangesMethod.form_lagranges_equations, mass_matrix and forcing; or the frames, points,
+KanesMethod.kanes_equations, mass_matrix and forcing), then a second one with
 the operation count of M (upper triangle, M is symmetric) and F after sympy.cse(): the
 count_ops of every replacement and every reduced expression, with the coordinates'
 functions of time replaced by plain symbols first.
@@ -81,6 +88,61 @@ def chain(n, base, angles="absolute"):
     return lm.mass_matrix, lm.forcing, [x] + coordinates
 
 
+def chain_kane(n, base, angles="absolute"):
+    import sympy as sm
+    import sympy.physics.mechanics as me
+
+    t = me.dynamicsymbols._t
+    x, u_x = me.dynamicsymbols("x u_x")
+    if angles == "absolute":
+        coordinates = [me.dynamicsymbols(f"theta_{i}") for i in range(1, n + 1)]
+    else:
+        coordinates = [me.dynamicsymbols(f"q_{i}") for i in range(1, n + 1)]
+    speeds = [me.dynamicsymbols(f"u_{i}") for i in range(1, n + 1)]
+    if angles == "absolute":
+        theta, rate = coordinates, speeds
+    else:
+        theta = [sum(coordinates[: i + 1], sm.S.Zero) for i in range(n)]
+        rate = [sum(speeds[: i + 1], sm.S.Zero) for i in range(n)]
+    kinematic = [x.diff(t) - u_x] + [q.diff(t) - u for q, u in zip(coordinates, speeds)]
+    m = [sm.Symbol(f"m_{i}") for i in range(1, n + 1)]
+    l = [sm.Symbol(f"l_{i}") for i in range(1, n + 1)]
+    g = sm.Symbol("g")
+
+    N = me.ReferenceFrame("N")
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    base_point = O.locatenew("P0", x * N.x)
+    base_point.set_vel(N, u_x * N.x)
+    bodies = []
+    if base == "cart":
+        m_c, F = sm.symbols("m_c F")
+        bodies.append(me.Particle("cart", base_point, m_c))
+        forces = [(base_point, F * N.x)]
+    else:
+        m_w, Theta_w, r, T = sm.symbols("m_w Theta_w r T")
+        W = N.orientnew("W", "Axis", (-x / r, N.z))
+        W.set_ang_vel(N, -u_x / r * N.z)
+        bodies.append(me.RigidBody("wheel", base_point, W, m_w, (me.inertia(W, 0, 0, Theta_w), base_point)))
+        forces = [(W, T * N.z)]
+    joint = base_point
+    for i in range(n):
+        A = N.orientnew(f"A_{i + 1}", "Axis", (theta[i], N.z))
+        A.set_ang_vel(N, rate[i] * N.z)
+        centre = joint.locatenew(f"G_{i + 1}", l[i] / 2 * A.y)
+        centre.v2pt_theory(joint, N, A)
+        bodies.append(
+            me.RigidBody(f"link_{i + 1}", centre, A, m[i], (me.inertia(A, 0, 0, m[i] * l[i] ** 2 / 12), centre))
+        )
+        forces.append((centre, -m[i] * g * N.y))
+        end = joint.locatenew(f"P_{i + 1}", l[i] * A.y)
+        end.v2pt_theory(joint, N, A)
+        joint = end
+    km = me.KanesMethod(N, q_ind=[x] + coordinates, u_ind=[u_x] + speeds, kd_eqs=kinematic)
+    km.kanes_equations(bodies, forces)
+    return km.mass_matrix, km.forcing, [x] + coordinates + [u_x] + speeds
+
+
 def op_count(M, F, q):
     import sympy as sm
     import sympy.physics.mechanics as me
@@ -107,13 +169,16 @@ def main():
     angles = sys.argv[3] if len(sys.argv) > 3 else "absolute"
     if angles not in ("absolute", "relative"):
         sys.exit(f"angles are `absolute` or `relative`, not `{angles}`")
+    method = sys.argv[4] if len(sys.argv) > 4 else "lagrange"
+    if method not in ("lagrange", "kane"):
+        sys.exit(f"the method is `lagrange` or `kane`, not `{method}`")
     import sympy
     import sympy.physics.mechanics  # noqa: F401 (imported before the clock starts)
 
     start = time.perf_counter()
-    M, F, q = chain(links, base, angles)
+    M, F, q = (chain if method == "lagrange" else chain_kane)(links, base, angles)
     derive_s = time.perf_counter() - start
-    print(json.dumps({"links": links, "base": base, "angles": angles, "derive_s": derive_s, "sympy": sympy.__version__}), flush=True)
+    print(json.dumps({"links": links, "base": base, "angles": angles, "method": method, "derive_s": derive_s, "sympy": sympy.__version__}), flush=True)
     start = time.perf_counter()
     ops, subexpressions = op_count(M, F, q)
     cse_s = time.perf_counter() - start

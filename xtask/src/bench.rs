@@ -6,7 +6,11 @@
 //! ```text
 //! cargo xtask bench [--base cart|wheel] [--angles absolute|relative|both]
 //!                   [--sizes 1,2,4,8,16,32,64] [--budget SECONDS] [--jacobians]
+//!                   [--method lagrange|kane]
 //! ```
+//!
+//! `--method kane` derives by Kane's method (`eom_mech::kane`) instead of Lagrange's
+//! equations; the derive columns then time it.
 //!
 //! `--angles both` (the default) measures the chain in absolute angles and in relative
 //! joint angles at each size in turn, so that the load of a shared machine falls on both
@@ -41,6 +45,8 @@ pub struct BenchArgs {
     pub jacobians: bool,
     /// The conventions of angles measured: `absolute`, `relative`, or both in that order.
     pub angles: Vec<&'static str>,
+    /// How eom derives: `lagrange` or `kane` (and SymPy, in `bench-sympy`).
+    pub method: String,
 }
 
 impl BenchArgs {
@@ -54,7 +60,8 @@ impl BenchArgs {
         if self.both() { "both" } else { self.angles[0] }
     }
 
-    /// Parses `--base`, `--angles`, `--sizes`, `--budget`, `--jacobians` from `args`.
+    /// Parses `--base`, `--angles`, `--sizes`, `--budget`, `--jacobians`, `--method` from
+    /// `args`.
     pub fn parse(args: &[String]) -> Result<BenchArgs> {
         let value = |flag: &str| -> Option<&String> {
             args.iter().position(|a| a == flag).and_then(|k| args.get(k + 1))
@@ -83,7 +90,12 @@ impl BenchArgs {
             Some(b) => b.parse::<f64>().context("--budget SECONDS")?,
             None => 1.0,
         };
+        let method = value("--method").cloned().unwrap_or_else(|| "lagrange".into());
+        if method != "lagrange" && method != "kane" {
+            bail!("--method is `lagrange` or `kane`, not `{method}`");
+        }
         Ok(BenchArgs {
+            method,
             base,
             sizes,
             budget,
@@ -115,7 +127,7 @@ pub fn build_bench(root: &Path) -> Result<PathBuf> {
 pub fn measure(bin: &Path, links: usize, angles: &str, args: &BenchArgs) -> Result<Value> {
     let mut cmd = Command::new(bin);
     cmd.args(["one", &links.to_string(), &args.base, "--angles", angles]);
-    cmd.args(["--budget", &args.budget.to_string()]);
+    cmd.args(["--budget", &args.budget.to_string(), "--method", &args.method]);
     if args.jacobians {
         cmd.arg("--jacobians");
     }
@@ -160,7 +172,7 @@ pub fn timing(v: &Value, stage: &str) -> (f64, f64) {
 /// Model file → `Equations` (loading and deriving), `(wall, cpu)`.
 pub fn derive_time(v: &Value) -> (f64, f64) {
     let (lw, lc) = timing(v, "load");
-    let (dw, dc) = timing(v, "lagrange");
+    let (dw, dc) = timing(v, "derive");
     (lw + dw, lc + dc)
 }
 
@@ -502,12 +514,20 @@ mod tests {
         assert!(e.contains("`absolute`, `relative` or `both`"), "{e}");
     }
 
+    #[test]
+    fn the_method_defaults_to_lagrange() {
+        assert_eq!(BenchArgs::parse(&args(&[])).unwrap().method, "lagrange");
+        assert_eq!(BenchArgs::parse(&args(&["--method", "kane"])).unwrap().method, "kane");
+        let e = BenchArgs::parse(&args(&["--method", "newton"])).unwrap_err().to_string();
+        assert!(e.contains("`lagrange` or `kane`"), "{e}");
+    }
+
     fn row(links: f64, derive: f64, codegen: f64) -> Value {
         let t = |s: f64| serde_json::json!({"wall": s, "cpu": s});
         serde_json::json!({
             "links": links,
             "load": t(0.0),
-            "lagrange": t(derive),
+            "derive": t(derive),
             "codegen": t(codegen),
         })
     }

@@ -6,8 +6,12 @@
 //!
 //! ```text
 //! cargo xtask bench-sympy [--base cart|wheel] [--angles absolute|relative|both]
-//!                         [--sizes 1,2,4,8,16,32,64] [--timeout SECONDS]
+//!                         [--method lagrange|kane] [--sizes 1,2,4,8,16,32,64]
+//!                         [--timeout SECONDS]
 //! ```
+//!
+//! `--method kane` derives by Kane's method on both sides: `eom_mech::kane` against
+//! `KanesMethod`, with the speeds the coordinates' rates.
 //!
 //! `--angles both` (the default) runs the chain in absolute angles and in relative joint
 //! angles (`q_i`, the absolute angles as the sums `q_1 + … + q_i`, on both sides) at each
@@ -60,11 +64,12 @@ fn sympy(
     links: usize,
     base: &str,
     angles: &str,
+    method: &str,
     limit: Duration,
 ) -> Result<Outcome> {
     let mut child = Command::new("python3")
         .arg(script)
-        .args([links.to_string(), base.to_string(), angles.to_string()])
+        .args([links.to_string(), base.to_string(), angles.to_string(), method.to_string()])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -171,7 +176,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
                 Some(_) => Outcome::TimedOut,
                 None => {
                     eprintln!("n = {n}, {angles} angles: SymPy (limit {} s)…", limit.as_secs_f64());
-                    sympy(&script, n, &bench.base, angles, limit)?
+                    sympy(&script, n, &bench.base, angles, &bench.method, limit)?
                 }
             };
             if matches!(theirs, Outcome::TimedOut) && gave_up[c].is_none() {
@@ -182,11 +187,16 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         rows.push((n, row.into_iter().zip(outcomes).collect()));
     }
     println!(
-        "`cargo xtask bench-sympy --base {} --angles {}` — {header}; SymPy {version}, limit {} s per size.\n",
+        "`cargo xtask bench-sympy --base {} --angles {} --method {}` — {header}; SymPy {version}, limit {} s per size.\n",
         bench.base,
         bench.angles_name(),
+        bench.method,
         limit.as_secs_f64()
     );
+    // Both sides by the same method: eom's `lagrange` against `LagrangesMethod`, its
+    // `kane` against `KanesMethod`.
+    let theirs = if bench.method == "kane" { "KanesMethod" } else { "LagrangesMethod" };
+    let ours = if bench.method == "kane" { "derive by Kane" } else { "derive" };
     let limit = limit.as_secs_f64();
     let table: Vec<(usize, Vec<Cells>)> = rows
         .iter()
@@ -201,7 +211,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         .collect();
     if !bench.both() {
         println!(
-            "| links | eom: derive (file → Equations) | SymPy: LagrangesMethod | SymPy / eom | eom: rhs ops after CSE | SymPy: count_ops after cse() | eom / SymPy |"
+            "| links | eom: {ours} (file → Equations) | SymPy: {theirs} | SymPy / eom | eom: rhs ops after CSE | SymPy: count_ops after cse() | eom / SymPy |"
         );
         println!("|---:|---:|---:|---:|---:|---:|---:|");
         for (n, cells) in &table {
@@ -214,7 +224,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         return Ok(());
     }
     println!(
-        "| links | eom: derive, absolute | eom: derive, relative | SymPy: LagrangesMethod, absolute | SymPy: LagrangesMethod, relative | SymPy / eom, absolute | SymPy / eom, relative |"
+        "| links | eom: {ours}, absolute | eom: {ours}, relative | SymPy: {theirs}, absolute | SymPy: {theirs}, relative | SymPy / eom, absolute | SymPy / eom, relative |"
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|");
     for (n, c) in &table {

@@ -70,9 +70,11 @@ pub struct Measurement {
     pub print: Timing,
     /// Loading the model file into a `System` (parse, check, units).
     pub load: Timing,
-    /// `eom_mech::lagrange`: `System` → `Equations`.
-    pub lagrange: Timing,
-    /// The form `lagrange` ended in: canonical where the equations are small (derived a
+    /// The derivation, `System` → `Equations` (`eom_mech::lagrange`, or `kane`).
+    pub derive: Timing,
+    /// The method of [`Measurement::derive`].
+    pub method: eom_mech::Method,
+    /// The form the derivation ended in: canonical where the equations are small (derived a
     /// second time, in canonical form), else the working form.
     pub form: eom_mech::Form,
     /// Generating the module without Jacobians.
@@ -98,7 +100,7 @@ pub struct Measurement {
 impl Measurement {
     /// Model file → `Equations`: loading plus deriving.
     pub fn derive(&self) -> Timing {
-        Timing { wall: self.load.wall + self.lagrange.wall, cpu: self.load.cpu + self.lagrange.cpu }
+        Timing { wall: self.load.wall + self.derive.wall, cpu: self.load.cpu + self.derive.cpu }
     }
 }
 
@@ -155,11 +157,29 @@ pub fn measure(
     budget: Duration,
     jacobians: bool,
 ) -> Result<Measurement> {
+    measure_by(links, base, angles, budget, jacobians, eom_mech::Method::Lagrange)
+}
+
+/// [`measure`], derived by `method` (Lagrange's equations or Kane's method; Newton–Euler
+/// is not timed here, its bound stops long chains).
+pub fn measure_by(
+    links: usize,
+    base: Base,
+    angles: Angles,
+    budget: Duration,
+    jacobians: bool,
+    method: eom_mech::Method,
+) -> Result<Measurement> {
     let (print, text) = time(budget, 100, || model_file_in(links, base, angles))?;
     let (load, sys) = time(budget, 100, || {
         eom_model::load_str(&text, "chain.toml").map_err(|e| anyhow::anyhow!("{e}"))
     })?;
-    let (lagrange, eq) = time(budget, 100, || Ok(eom_mech::lagrange(&sys)?))
+    let derive = |sys: &eom_mech::System| match method {
+        eom_mech::Method::Kane => eom_mech::kane(sys),
+        eom_mech::Method::Newton => eom_mech::newton(sys),
+        eom_mech::Method::Lagrange => eom_mech::lagrange(sys),
+    };
+    let (derive_timing, eq) = time(budget, 100, || Ok(derive(&sys)?))
         .with_context(|| format!("deriving the {links}-link chain in {} angles", angles.name()))?;
     let (codegen, (source, stats)) =
         time(budget, 100, || Ok(eom_codegen::generate_with_stats(&eq, &options(false))?))?;
@@ -192,7 +212,8 @@ pub fn measure(
         dof: n,
         print,
         load,
-        lagrange,
+        derive: derive_timing,
+        method,
         form: eq.form,
         codegen,
         codegen_jac,
@@ -262,7 +283,8 @@ pub fn to_json(m: &Measurement) -> serde_json::Value {
         "dof": m.dof,
         "print": t(&m.print),
         "load": t(&m.load),
-        "lagrange": t(&m.lagrange),
+        "derive": t(&m.derive),
+        "method": m.method.name(),
         "form": match m.form {
             eom_mech::Form::Canonical => "canonical",
             eom_mech::Form::Working => "working",

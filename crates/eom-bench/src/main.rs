@@ -41,7 +41,7 @@ fn run() -> Result<()> {
     let links: usize = args
         .get(1)
         .context(
-            "usage: eom-bench one|model LINKS [cart|wheel] [--angles absolute|relative] [--budget S] [--jacobians]",
+            "usage: eom-bench one|model LINKS [cart|wheel] [--angles absolute|relative] [--method lagrange|kane] [--budget S] [--jacobians]",
         )?
         .parse()
         .context("LINKS is a number")?;
@@ -62,14 +62,23 @@ fn run() -> Result<()> {
         None => Angles::Absolute,
     };
     let jacobians = args.iter().any(|a| a == "--jacobians");
+    let method = match args.iter().position(|a| a == "--method") {
+        Some(k) => match args.get(k + 1).map(String::as_str) {
+            Some("lagrange") => eom_mech::Method::Lagrange,
+            Some("kane") => eom_mech::Method::Kane,
+            other => bail!("--method is `lagrange` or `kane`, not `{}`", other.unwrap_or("")),
+        },
+        None => eom_mech::Method::Lagrange,
+    };
     match args[0].as_str() {
         "one" => {
-            let mut m = eom_bench::measure(
+            let mut m = eom_bench::measure_by(
                 links,
                 base,
                 angles,
                 Duration::from_secs_f64(budget),
                 jacobians,
+                method,
             )?;
             m.peak_kib = eom_bench::peak_kib();
             println!("{}", eom_bench::to_json(&m));
