@@ -85,8 +85,9 @@ test("the page loads: the derivation typeset, the methods' verdict, a plot and a
   await page.goto(url);
   await page.waitForSelector("#panel-lagrange .katex");
   const tabs = await page.$$eval("#tabs button", (bs) => bs.map((b) => b.textContent));
-  assert.deepEqual(tabs, ["Lagrange", "Newton–Euler"]);
+  assert.deepEqual(tabs, ["Lagrange", "Newton–Euler", "Kane"]);
   assert.match(await page.textContent("#verdict"), /Lagrange and Newton–Euler agree: M and F are equal/);
+  assert.match(await page.textContent("#verdict"), /Lagrange and Kane's method agree: M and F are equal/);
   await page.waitForSelector("#plot svg polyline", { state: "attached" });
   await page.waitForFunction(() => {
     const img = document.getElementById("animation");
@@ -196,6 +197,14 @@ test("switching the derivation tab shows Newton–Euler", async () => {
   assert.ok(headings.includes("Eliminating the reactions"));
   assert.ok((await page.$$("#panel-newton .katex")).length > 10);
   await keep("serve.png", { fullPage: true });
+  // Kane's tab: its own steps, typeset.
+  await page.click("#tab-kane");
+  assert.equal(await page.isVisible("#panel-kane"), true);
+  assert.equal(await page.isVisible("#panel-newton"), false);
+  const kane = await page.$$eval("#panel-kane h2", (hs) => hs.map((h) => h.textContent));
+  assert.ok(kane.includes("Partial velocities"), JSON.stringify(kane));
+  assert.ok(kane.includes("Generalized inertia forces"));
+  assert.ok((await page.$$("#panel-kane .katex")).length > 10);
 });
 
 test("nothing came from elsewhere and no script failed", () => {

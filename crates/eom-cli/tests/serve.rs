@@ -163,8 +163,11 @@ fn derive_gives_each_method_and_the_verdict_or_each_diagnostic_at_its_line() {
     assert_eq!(a["ok"], true, "{a}");
     let ids: Vec<&str> =
         a["methods"].as_array().unwrap().iter().map(|m| m["id"].as_str().unwrap()).collect();
-    assert_eq!(ids, ["lagrange", "newton"]);
+    assert_eq!(ids, ["lagrange", "newton", "kane"]);
     assert_eq!(a["verdicts"][0]["equal"], true);
+    assert_eq!(a["verdicts"][1]["equal"], true);
+    let kane = a["verdicts"][1]["text"].as_str().unwrap();
+    assert!(kane.starts_with("Lagrange and Kane's method agree"), "{kane}");
     let html = a["methods"][0]["html"].as_str().unwrap();
     assert!(html.contains("<span class=\"math\">"), "math left for KaTeX");
     assert_eq!(a["parameters"][0]["name"], "m_r");

@@ -63,6 +63,11 @@ pub fn verdict(a: &Agreement) -> String {
     newton::verdict(a)
 }
 
+/// The verdict of comparing a derivation by method `x` with one by method `y`, one line.
+pub fn verdict_of(a: &Agreement, x: Method, y: Method) -> String {
+    newton::verdict_between(a, x, y)
+}
+
 /// Both derivations and the verdict, as text.
 pub fn text_both(l: &Equations, n: &Equations, a: &Agreement) -> String {
     let (l, n) = (&display::displayed(l), &display::displayed(n));

@@ -32,8 +32,11 @@ pub type Derive = fn(&System) -> Result<Equations, MechError>;
 
 /// The derivation methods (id, tab label, function), in the order of the page's tabs: a
 /// new method is a new row. The first is the reference the others are compared with.
-pub const METHODS: &[(&str, &str, Derive)] =
-    &[("lagrange", "Lagrange", eom_mech::lagrange), ("newton", "Newton–Euler", eom_mech::newton)];
+pub const METHODS: &[(&str, &str, Derive)] = &[
+    ("lagrange", "Lagrange", eom_mech::lagrange),
+    ("newton", "Newton–Euler", eom_mech::newton),
+    ("kane", "Kane", eom_mech::kane),
+];
 
 /// Largest request the worker reads, bytes.
 const MAX_REQUEST: u64 = 1 << 20;
@@ -123,7 +126,7 @@ fn derive(request: &Value) -> Value {
                         verdicts.push(json!({
                             "methods": [first, label],
                             "equal": agreement.equal,
-                            "text": eom_report::verdict(&agreement),
+                            "text": eom_report::verdict_of(&agreement, r.method(), eq.method()),
                         }));
                     }
                 }
