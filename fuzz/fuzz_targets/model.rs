@@ -1,5 +1,5 @@
 //! The model loader: `eom_model::load_str` on any text, the diagnostics rendered, and on a
-//! model that loads, Lagrange's equations.
+//! model that loads, Lagrange's equations and Kane's method (which must agree).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -17,12 +17,14 @@ fuzz_target!(|data: &[u8]| {
             if eom_fuzz::roots(&system)
                 .iter()
                 .any(|&e| eom_fuzz::expansion_estimate(&system.exprs, e) > 16) => {}
-        Ok(system) => match eom_mech::lagrange(&system) {
-            Ok(eq) => {
-                let _ = eq.dof();
+        Ok(system) => match (eom_mech::lagrange(&system), eom_mech::kane(&system)) {
+            (Ok(l), Ok(k)) => {
+                let a = eom_mech::compare(&l, &k);
+                assert!(a.equal, "Lagrange and Kane differ in {:?}", a.differences);
             }
-            Err(err) => {
-                let _ = err.to_string();
+            (l, k) => {
+                let _ = l.map_err(|e| e.to_string());
+                let _ = k.map_err(|e| e.to_string());
             }
         },
     }
