@@ -1,4 +1,4 @@
-//! No model file exhausts the machine: `eom derive` (both methods) and `eom codegen` on
+//! No model file exhausts the machine: `eom derive` (Lagrange, Newton–Euler and Kane) and `eom codegen` on
 //! every malformed model of `tests/malformed/` and on generated pathological ones (long
 //! sums in trigonometric arguments, deep chains of definitions, a thousand coordinates, a
 //! 10 MB file, powers and products of long sums, nested functions, huge multiples and
@@ -180,6 +180,7 @@ fn check(path: &Path, failures: &mut Vec<String>) {
     for args in [
         vec!["derive", p],
         vec!["derive", p, "--method", "newton", "--format", "markdown"],
+        vec!["derive", p, "--method", "kane", "--format", "markdown"],
         vec!["codegen", p],
     ] {
         let (code, err, took) = run(&args);
