@@ -1,15 +1,10 @@
 //! `eom animate`: files, formats and exit codes.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
 
-fn eom(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_eom")).args(args).current_dir(root()).output().unwrap()
-}
+use common::{eom, root};
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("eom-animate-{}", std::process::id()));

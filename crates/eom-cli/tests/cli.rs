@@ -1,27 +1,8 @@
 //! The `eom` binary end to end: outputs, and exit codes (2 usage, 1 model or run error).
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn eom(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_eom"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("eom runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{eom, stderr, stdout};
 
 #[test]
 fn simulate_writes_csv_in_model_order() {

@@ -2,27 +2,11 @@
 //! (2 usage, 1 model or run error).
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
 
-fn eom(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_eom"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("eom runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{eom, stderr, stdout};
 
 fn json(o: &Output) -> serde_json::Value {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(o));

@@ -2,23 +2,11 @@
 //! columns (`--column 'E=K + Pi'`), checked against closed-form solutions and the energy.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
 
-fn eom(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_eom"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("eom runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{eom, stderr};
 
 /// The CSV of a successful run: its header and rows of numbers.
 fn table(o: &Output) -> (Vec<String>, Vec<Vec<f64>>) {
