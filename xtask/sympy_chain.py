@@ -35,6 +35,31 @@ import sys
 import time
 
 
+def frame_and_base(n, base, x, speed):
+    """The ground frame and origin, the base at (x, 0) moving with `speed` along x (a cart,
+    or a wheel rolling without slip: angle -x/r, angular velocity -speed/r) with its load,
+    and the links' symbols: (N, O, base point, [base body], [load], m, l, g)."""
+    import sympy as sm
+    import sympy.physics.mechanics as me
+
+    m = [sm.Symbol(f"m_{i}") for i in range(1, n + 1)]
+    l = [sm.Symbol(f"l_{i}") for i in range(1, n + 1)]
+    g = sm.Symbol("g")
+    N = me.ReferenceFrame("N")
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    base_point = O.locatenew("P0", x * N.x)
+    base_point.set_vel(N, speed * N.x)
+    if base == "cart":
+        m_c, F = sm.symbols("m_c F")
+        return N, O, base_point, [me.Particle("cart", base_point, m_c)], [(base_point, F * N.x)], m, l, g
+    m_w, Theta_w, r, T = sm.symbols("m_w Theta_w r T")
+    W = N.orientnew("W", "Axis", (-x / r, N.z))
+    W.set_ang_vel(N, -speed / r * N.z)
+    wheel = me.RigidBody("wheel", base_point, W, m_w, (me.inertia(W, 0, 0, Theta_w), base_point))
+    return N, O, base_point, [wheel], [(W, T * N.z)], m, l, g
+
+
 def chain(n, base, angles="absolute"):
     import sympy as sm
     import sympy.physics.mechanics as me
@@ -47,29 +72,8 @@ def chain(n, base, angles="absolute"):
     else:
         coordinates = [me.dynamicsymbols(f"q_{i}") for i in range(1, n + 1)]
         theta = [sum(coordinates[: i + 1], sm.S.Zero) for i in range(n)]
-    m = [sm.Symbol(f"m_{i}") for i in range(1, n + 1)]
-    l = [sm.Symbol(f"l_{i}") for i in range(1, n + 1)]
-    g = sm.Symbol("g")
-
-    N = me.ReferenceFrame("N")
-    O = me.Point("O")
-    O.set_vel(N, 0)
-    base_point = O.locatenew("P0", x * N.x)
-    base_point.set_vel(N, x.diff(t) * N.x)
-    bodies = []
-    if base == "cart":
-        m_c, F = sm.symbols("m_c F")
-        cart = me.Particle("cart", base_point, m_c)
-        cart.potential_energy = 0
-        bodies.append(cart)
-        forces = [(base_point, F * N.x)]
-    else:
-        m_w, Theta_w, r, T = sm.symbols("m_w Theta_w r T")
-        W = N.orientnew("W", "Axis", (-x / r, N.z))
-        wheel = me.RigidBody("wheel", base_point, W, m_w, (me.inertia(W, 0, 0, Theta_w), base_point))
-        wheel.potential_energy = 0
-        bodies.append(wheel)
-        forces = [(W, T * N.z)]
+    N, O, base_point, bodies, forces, m, l, g = frame_and_base(n, base, x, x.diff(t))
+    bodies[0].potential_energy = 0
     joint = base_point
     for i in range(n):
         A = N.orientnew(f"A_{i + 1}", "Axis", (theta[i], N.z))
@@ -105,26 +109,7 @@ def chain_kane(n, base, angles="absolute"):
         theta = [sum(coordinates[: i + 1], sm.S.Zero) for i in range(n)]
         rate = [sum(speeds[: i + 1], sm.S.Zero) for i in range(n)]
     kinematic = [x.diff(t) - u_x] + [q.diff(t) - u for q, u in zip(coordinates, speeds)]
-    m = [sm.Symbol(f"m_{i}") for i in range(1, n + 1)]
-    l = [sm.Symbol(f"l_{i}") for i in range(1, n + 1)]
-    g = sm.Symbol("g")
-
-    N = me.ReferenceFrame("N")
-    O = me.Point("O")
-    O.set_vel(N, 0)
-    base_point = O.locatenew("P0", x * N.x)
-    base_point.set_vel(N, u_x * N.x)
-    bodies = []
-    if base == "cart":
-        m_c, F = sm.symbols("m_c F")
-        bodies.append(me.Particle("cart", base_point, m_c))
-        forces = [(base_point, F * N.x)]
-    else:
-        m_w, Theta_w, r, T = sm.symbols("m_w Theta_w r T")
-        W = N.orientnew("W", "Axis", (-x / r, N.z))
-        W.set_ang_vel(N, -u_x / r * N.z)
-        bodies.append(me.RigidBody("wheel", base_point, W, m_w, (me.inertia(W, 0, 0, Theta_w), base_point)))
-        forces = [(W, T * N.z)]
+    N, O, base_point, bodies, forces, m, l, g = frame_and_base(n, base, x, u_x)
     joint = base_point
     for i in range(n):
         A = N.orientnew(f"A_{i + 1}", "Axis", (theta[i], N.z))

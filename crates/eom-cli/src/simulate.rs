@@ -301,15 +301,10 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
     };
     if let Some(plot) = &args.plot {
         let runs: Vec<&Run> = std::iter::once(&main).chain(&others).collect();
-        let title = format!("{} ({})", main.name, describe_inputs(&main));
+        let title = format!("{} ({})", main.name, main.inputs.describe());
         crate::plot::time_histories(plot, &title, &runs)?;
     }
     crate::output::write_output(args.output.as_deref(), &text)
-}
-
-/// `T = 1`-style text of a run's inputs.
-pub fn describe_inputs(run: &Run) -> String {
-    run.inputs.describe()
 }
 
 /// `-o E=K+Pi` names a file, though it reads as a column: a usage error that says which

@@ -101,6 +101,7 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
     // The springs' potential (gravity is an active force below, not a potential).
     let springs: Vec<Id> = energies.loads.iter().filter_map(|l| l.potential).collect();
     let gravity = system.gravity.map(|g| ex.canonical(g));
+    let masses: Vec<Id> = system.bodies.iter().map(|b| ex.canonical(b.mass)).collect();
     let mut active = Vec::with_capacity(n);
     let mut inertia = Vec::with_capacity(n);
     let mut residuals = Vec::with_capacity(n);
@@ -112,8 +113,7 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
             f.push(ex.neg(d));
         }
         let mut star = Vec::new();
-        for (body, k) in system.bodies.iter().zip(&bodies) {
-            let mass = ex.canonical(body.mass);
+        for ((body, k), &mass) in system.bodies.iter().zip(&bodies).zip(&masses) {
             for ((&pv, &g), &a) in k.partial_velocities[r].iter().zip(&gravity).zip(&k.acceleration)
             {
                 if ex.is_zero(pv) {

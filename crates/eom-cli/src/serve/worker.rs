@@ -209,7 +209,7 @@ fn try_simulate(request: &Value) -> Result<Value, Value> {
     let animation =
         eom_anim::svg::animated(&panels, &options).map_err(|e| failure(e.to_string()))?;
     let main = &runs[0];
-    let title = format!("{} ({})", main.name, crate::simulate::describe_inputs(main));
+    let title = format!("{} ({})", main.name, main.inputs.describe());
     let refs: Vec<&Run> = runs.iter().collect();
     let plot = crate::plot::time_histories_svg(&title, &refs).map_err(failure)?;
     let last: serde_json::Map<String, Value> = main
