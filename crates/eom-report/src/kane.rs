@@ -4,7 +4,9 @@
 use eom_mech::{Agreement, Equations, Method};
 
 use crate::doc::Document;
-use crate::steps::{equations_of_motion, head, load_section, row_equation, sub, tex, vector};
+use crate::steps::{
+    equations_of_motion, head, load_section, per_body, row_equation, sub, tex, vector,
+};
 
 pub(crate) fn kane_document(eq: &Equations) -> Document {
     let mut d = head(eq, "Derivation by Kane's method, with the generalized speeds $u = \\dot q$");
@@ -55,18 +57,9 @@ pub(crate) fn kane_blocks(d: &mut Document, eq: &Equations) {
     d.math(lines);
 
     d.heading("Accelerations");
-    let mut lines = Vec::new();
-    for b in &terms.bodies {
-        lines.push(format!(
-            "\\ddot{{\\boldsymbol{{r}}}}{} &= {}",
-            sub(&b.name),
-            vector(ex, &b.acceleration)
-        ));
-        if let Some(a) = b.angular_acceleration {
-            lines.push(format!("\\dot\\omega{} &= {}", sub(&b.name), tex(ex, a)));
-        }
-    }
-    d.math(lines);
+    let rows =
+        terms.bodies.iter().map(|b| (b.name.as_str(), b.acceleration, b.angular_acceleration));
+    d.math(per_body(ex, rows, "\\ddot{\\boldsymbol{r}}", "\\dot\\omega"));
 
     d.heading("Generalized active forces");
     d.para("$F_r = \\sum_k \\boldsymbol{F}_k \\cdot \\frac{\\partial \\boldsymbol{v}_k}{\\partial u_r} + \\sum_j \\tau_j \\frac{\\partial \\omega_j}{\\partial u_r} + \\sum_b m_b\\, \\boldsymbol{g} \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial u_r} - \\frac{\\partial \\Pi_\\mathrm{springs}}{\\partial q_r}$: each load's contribution is its virtual work per speed, as in eq. (10) with $u = \\dot q$ (so its part of $F_r$ is $Q_r$), and gravity acts at each centre of mass. Reaction forces of ideal constraints contribute nothing.".to_string());

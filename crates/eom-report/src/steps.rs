@@ -175,30 +175,32 @@ pub(crate) fn head(eq: &Equations, how: &str) -> Document {
 
     d.heading("Positions");
     d.para("Centre-of-mass positions and angles of the bodies (eq. 1):".to_string());
-    let mut lines = Vec::new();
-    for b in &eq.bodies {
-        lines.push(format!("\\boldsymbol{{r}}{} &= {}", sub(&b.name), vector(ex, &b.position)));
-        if let Some(a) = b.angle {
-            lines.push(format!("\\theta{} &= {}", sub(&b.name), tex(ex, a)));
-        }
-    }
-    d.math(lines);
+    let rows = eq.bodies.iter().map(|b| (b.name.as_str(), b.position, b.angle));
+    d.math(per_body(ex, rows, "\\boldsymbol{r}", "\\theta"));
 
     d.heading("Velocities");
-    let mut lines = Vec::new();
-    for b in &eq.bodies {
-        lines.push(format!(
-            "\\dot{{\\boldsymbol{{r}}}}{} &= {}",
-            sub(&b.name),
-            vector(ex, &b.velocity)
-        ));
-        if let Some(w) = b.angular_velocity {
-            lines.push(format!("\\omega{} &= {}", sub(&b.name), tex(ex, w)));
-        }
-    }
-    d.math(lines);
+    let rows = eq.bodies.iter().map(|b| (b.name.as_str(), b.velocity, b.angular_velocity));
+    d.math(per_body(ex, rows, "\\dot{\\boldsymbol{r}}", "\\omega"));
 
     d
+}
+
+/// One aligned line per body for a vector of its centre (`vector_symbol`) and, where it has
+/// one, a scalar of its rotation (`angle_symbol`), each subscripted with the body's name.
+pub(crate) fn per_body<'a>(
+    ex: &Exprs,
+    rows: impl Iterator<Item = (&'a str, [Id; 2], Option<Id>)>,
+    vector_symbol: &str,
+    angle_symbol: &str,
+) -> Vec<String> {
+    let mut lines = Vec::new();
+    for (name, v, a) in rows {
+        lines.push(format!("{vector_symbol}{} &= {}", sub(name), vector(ex, &v)));
+        if let Some(a) = a {
+            lines.push(format!("{angle_symbol}{} &= {}", sub(name), tex(ex, a)));
+        }
+    }
+    lines
 }
 
 /// The result: `M`, `F`, `B` and `R`.
