@@ -3,6 +3,7 @@
 `cargo xtask bench-sympy`.
 
     python3 xtask/sympy_chain.py LINKS cart|wheel [absolute|relative] [lagrange|kane]
+    python3 xtask/sympy_chain.py LINKS spatial two-axis|spherical kane
 
 The chain is written exactly as eom's (crates/eom-mech/src/chain.rs): the base at (x, 0)
 -- a cart (a particle of mass m_c driven by a horizontal force F), or a wheel (mass m_w,
@@ -21,6 +22,18 @@ By Kane's method the speeds are the coordinates' rates, u_x = x' and u_i = q_i' 
 theta_i'), as eom's: each link's frame gets its angular velocity and each point its
 velocity by `v2pt_theory` in those speeds, gravity is a force -m_i g at each centre, and
 `KanesMethod.kanes_equations` gives M and F in the speeds' rates.
+
+The spatial chain (`spatial`, for `cargo xtask bench-sympy --spatial`, by Kane's method
+only) hangs from a fixed pivot O at the origin of the ground frame N, gravity -g along
+N.z. Link k = 1..n has mass m_k, length l_k, transverse moment of inertia J_k about its
+centre of mass and axial moment Ja_k. Its frame L_k is oriented from its parent (N for
+link 1, else L_{k-1}) by body-fixed simple rotations: about the parent's x by a_k, then
+about the new frame's y by b_k, and, with `spherical` joints, about the newest frame's z
+by c_k (`two-axis` joints have a_k, b_k only); the coordinates are a_1, b_1, [c_1], a_2,
+... in that order, with the speeds their rates. Link k runs from its joint P_{k-1}
+(P_0 = O) along -L_k.z: its centre G_k = P_{k-1} - l_k/2 L_k.z, the next joint
+P_k = P_{k-1} - l_k L_k.z; its inertia about G_k is inertia(L_k, J_k, J_k, Ja_k), and
+gravity -m_k g N.z acts at G_k. The JSON lines then carry "joint" in place of "angles".
 
 Prints one JSON line as soon as the derivation is done ("derive_s": bodies, Lagrangian,
 LagrangesMethod.form_lagranges_equations, mass_matrix and forcing; or the frames, points,
@@ -128,6 +141,47 @@ def chain_kane(n, base, angles="absolute"):
     return km.mass_matrix, km.forcing, [x] + coordinates + [u_x] + speeds
 
 
+def chain_spatial(n, joint="two-axis"):
+    import sympy as sm
+    import sympy.physics.mechanics as me
+
+    t = me.dynamicsymbols._t
+    names = "abc" if joint == "spherical" else "ab"
+    coordinates, speeds = [], []
+    for k in range(1, n + 1):
+        coordinates += [me.dynamicsymbols(f"{a}_{k}") for a in names]
+        speeds += [me.dynamicsymbols(f"u_{a}_{k}") for a in names]
+    kinematic = [q.diff(t) - u for q, u in zip(coordinates, speeds)]
+    g = sm.Symbol("g")
+    N = me.ReferenceFrame("N")
+    O = me.Point("O")
+    O.set_vel(N, 0)
+    bodies, forces = [], []
+    parent, joint_point = N, O
+    for k in range(1, n + 1):
+        m, l, J, Ja = sm.symbols(f"m_{k} l_{k} J_{k} Ja_{k}")
+        # body-fixed simple rotations: x of the parent, then y, then (spherical) z of the
+        # newest frame, each frame's angular velocity in its parent set in the speeds
+        frame = parent
+        for j, axis in enumerate("xyz"[: len(names)]):
+            q, u = coordinates[len(names) * (k - 1) + j], speeds[len(names) * (k - 1) + j]
+            last = j == len(names) - 1
+            new = frame.orientnew(f"L_{k}" if last else f"L_{k}_{j + 1}", "Axis", (q, getattr(frame, axis)))
+            new.set_ang_vel(frame, u * getattr(frame, axis))
+            frame = new
+        L = frame
+        centre = joint_point.locatenew(f"G_{k}", -l / 2 * L.z)
+        centre.v2pt_theory(joint_point, N, L)
+        bodies.append(me.RigidBody(f"link_{k}", centre, L, m, (me.inertia(L, J, J, Ja), centre)))
+        forces.append((centre, -m * g * N.z))
+        end = joint_point.locatenew(f"P_{k}", -l * L.z)
+        end.v2pt_theory(joint_point, N, L)
+        parent, joint_point = L, end
+    km = me.KanesMethod(N, q_ind=coordinates, u_ind=speeds, kd_eqs=kinematic)
+    km.kanes_equations(bodies, forces)
+    return km.mass_matrix, km.forcing, coordinates + speeds
+
+
 def op_count(M, F, q):
     import sympy as sm
     import sympy.physics.mechanics as me
@@ -148,9 +202,31 @@ def op_count(M, F, q):
     return int(ops), len(replacements)
 
 
+def main_spatial(links):
+    joint = sys.argv[3] if len(sys.argv) > 3 else "two-axis"
+    if joint not in ("two-axis", "spherical"):
+        sys.exit(f"spatial joints are `two-axis` or `spherical`, not `{joint}`")
+    method = sys.argv[4] if len(sys.argv) > 4 else "kane"
+    if method != "kane":
+        sys.exit(f"the spatial chain is derived by `kane` only, not `{method}`")
+    import sympy
+    import sympy.physics.mechanics  # noqa: F401 (imported before the clock starts)
+
+    start = time.perf_counter()
+    M, F, q = chain_spatial(links, joint)
+    derive_s = time.perf_counter() - start
+    print(json.dumps({"links": links, "base": "spatial", "joint": joint, "method": method, "derive_s": derive_s, "sympy": sympy.__version__}), flush=True)
+    start = time.perf_counter()
+    ops, subexpressions = op_count(M, F, q)
+    cse_s = time.perf_counter() - start
+    print(json.dumps({"links": links, "base": "spatial", "joint": joint, "cse_ops": ops, "cse_subexpressions": subexpressions, "cse_s": cse_s}), flush=True)
+
+
 def main():
     links = int(sys.argv[1])
     base = sys.argv[2] if len(sys.argv) > 2 else "cart"
+    if base == "spatial":
+        return main_spatial(links)
     angles = sys.argv[3] if len(sys.argv) > 3 else "absolute"
     if angles not in ("absolute", "relative"):
         sys.exit(f"angles are `absolute` or `relative`, not `{angles}`")

@@ -5,8 +5,8 @@
 //! the `eom_sim::Dynamics` impl.
 
 use eom_models::{
-    cart_pole, cart_pole_shapes, double_pendulum, wheel_rod, wheel_rod_couple, wheel_rod_friction,
-    wheel_rod_motor,
+    cart_pole, cart_pole_shapes, double_pendulum, heavy_top, rrr_arm, spherical_pendulum,
+    wheel_rod, wheel_rod_couple, wheel_rod_friction, wheel_rod_motor,
 };
 use eom_sim::Dynamics;
 use eom_sym::{Id, Symbol, Tape};
@@ -68,14 +68,44 @@ fn assert_all_close(a: &[f64], b: &[f64], tol: f64, what: &dyn Fn() -> String) {
 
 const PI: f64 = std::f64::consts::PI;
 
-/// Seeded random states: coordinates in `[−π, π]` (angles; a position enters no model), velocities
-/// and inputs in `[−5, 5]`.
-fn random_point(rng: &mut Rng, n: usize, nu: usize) -> (Vec<f64>, Vec<f64>) {
-    let x: Vec<f64> = (0..2 * n)
-        .map(|i| if i < n { rng.uniform(-PI, PI) } else { rng.uniform(-5.0, 5.0) })
-        .collect();
-    let u: Vec<f64> = (0..nu).map(|_| rng.uniform(-5.0, 5.0)).collect();
-    (x, u)
+/// Seeded random states of `C`: coordinates in `[−π, π]` (angles; a position enters no
+/// model), velocities and inputs in `[−5, 5]`. States where `M` is nearly singular are
+/// drawn again: the Euler angles of a spatial model are singular where two rotation axes
+/// line up (the heavy top at θ = 0 or π), and near there every method loses the digits
+/// the coordinates lose, which is not what these tests measure.
+fn random_point<C: Case>(rng: &mut Rng, n: usize, nu: usize) -> (Vec<f64>, Vec<f64>) {
+    for _ in 0..10_000 {
+        let x: Vec<f64> = (0..2 * n)
+            .map(|i| if i < n { rng.uniform(-PI, PI) } else { rng.uniform(-5.0, 5.0) })
+            .collect();
+        let u: Vec<f64> = (0..nu).map(|_| rng.uniform(-5.0, 5.0)).collect();
+        if well_conditioned(&C::mass_matrix::<f64>(&x[..n])) {
+            return (x, u);
+        }
+    }
+    panic!("{}: no state with a well-conditioned mass matrix in 10 000 draws", C::NAME);
+}
+
+/// Whether the symmetric `m` is positive definite and far from singular: each squared
+/// pivot of its Cholesky factor keeps at least a hundredth of its diagonal entry, and a
+/// hundredth of the largest.
+fn well_conditioned(m: &[Vec<f64>]) -> bool {
+    let n = m.len();
+    let mut l = vec![vec![0.0; n]; n];
+    let mut pivots = Vec::with_capacity(n);
+    for j in 0..n {
+        let d = m[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
+        if d.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return false;
+        }
+        l[j][j] = d.sqrt();
+        pivots.push(d / m[j][j]);
+        for i in j + 1..n {
+            l[i][j] = (m[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / l[j][j];
+        }
+    }
+    let largest = (0..n).map(|j| m[j][j]).fold(0.0, f64::max);
+    pivots.iter().zip(m).enumerate().all(|(j, (&p, row))| p > 1e-2 && p * row[j] > 1e-2 * largest)
 }
 
 /// Solves `M y = b` by Gaussian elimination with partial pivoting (any size): a solve
@@ -212,6 +242,9 @@ macro_rules! case {
 case!(CartPole, cart_pole, CartPole, [m_c, m_p, l, Theta_p, g]);
 case!(CartPoleShapes, cart_pole_shapes, CartPoleShapes, [m_c, m_p, l, Theta_p, g]);
 case!(DoublePendulum, double_pendulum, DoublePendulum, [m_1, m_2, l_1, l_2, g]);
+case!(HeavyTop, heavy_top, HeavyTop, [m, l, A, C, g]);
+case!(RrrArm, rrr_arm, RrrArm, [m_1, m_2, m_3, h, d, l_2, l_3, J_1, J_1t, J_2, J_2a, J_3, J_3a, g]);
+case!(SphericalPendulum, spherical_pendulum, SphericalPendulum, [m, l, g]);
 case!(WheelRod, wheel_rod, WheelRod, [m_r, Theta_r, m_w, Theta_w, l, r, g]);
 case!(WheelRodCouple, wheel_rod_couple, WheelRodCouple, [m_r, Theta_r, m_w, Theta_w, l, r, g]);
 case!(
@@ -228,6 +261,9 @@ macro_rules! for_every_model {
         $f::<CartPole>();
         $f::<CartPoleShapes>();
         $f::<DoublePendulum>();
+        $f::<HeavyTop>();
+        $f::<RrrArm>();
+        $f::<SphericalPendulum>();
         $f::<WheelRod>();
         $f::<WheelRodCouple>();
         $f::<WheelRodFriction>();
@@ -251,6 +287,9 @@ fn every_model_file_is_covered() {
         CartPole::NAME,
         CartPoleShapes::NAME,
         DoublePendulum::NAME,
+        HeavyTop::NAME,
+        RrrArm::NAME,
+        SphericalPendulum::NAME,
         WheelRod::NAME,
         WheelRodCouple::NAME,
         WheelRodFriction::NAME,
@@ -445,7 +484,7 @@ fn generated_vs_tape_vs_eval<C: Case>() {
     let mut rng = Rng::new(0x7a9e ^ C::NAME.len() as u64);
     let (mut worst_tape, mut worst_eval) = (0.0f64, 0.0f64);
     for trial in 0..1000 {
-        let (x, u) = random_point(&mut rng, n, nu);
+        let (x, u) = random_point::<C>(&mut rng, n, nu);
         let (q, qd) = x.split_at(n);
         let what = |s: &str| format!("{}: {s} at x = {x:?}, u = {u:?} (trial {trial})", C::NAME);
 
@@ -505,7 +544,7 @@ fn f32_agrees_with_f64<C: Case>() {
     let mut rng = Rng::new(0xf32);
     let mut worst = 0.0f64;
     for _ in 0..1000 {
-        let (x, u) = random_point(&mut rng, n, nu);
+        let (x, u) = random_point::<C>(&mut rng, n, nu);
         // The f64 reference at the very f32 values, so only the arithmetic differs.
         let x32: Vec<f32> = x.iter().map(|&v| v as f32).collect();
         let u_32: Vec<f32> = u.iter().map(|&v| v as f32).collect();
@@ -601,7 +640,7 @@ fn jacobians_agree<C: Case>() {
     let mut rng = Rng::new(0xd0a1 + C::NAME.len() as u64);
     let (mut worst_fd, mut worst_dual) = (0.0f64, 0.0f64);
     for trial in 0..1000 {
-        let (x, u) = random_point(&mut rng, n, nu);
+        let (x, u) = random_point::<C>(&mut rng, n, nu);
         let what = |s: &str| format!("{}: {s} at x = {x:?}, u = {u:?} (trial {trial})", C::NAME);
         let ja = C::state_jacobian::<f64>(&x, &u);
         let jb = C::input_jacobian::<f64>(&x, &u);
@@ -675,7 +714,7 @@ fn dynamics_jacobian_is_row_major<C: Case>() {
     assert_eq!((sys.n_states(), sys.n_inputs()), (2 * n, nu));
     let mut rng = Rng::new(0xa11);
     for _ in 0..100 {
-        let (x, u) = random_point(&mut rng, n, nu);
+        let (x, u) = random_point::<C>(&mut rng, n, nu);
         let mut a = vec![f64::NAN; 4 * n * n];
         let mut b = vec![f64::NAN; 2 * n * nu];
         assert!(sys.jacobian(0.0, &x, &u, &mut a, &mut b), "{}: jacobian not provided", C::NAME);

@@ -8,4 +8,5 @@ mod malformed;
 mod models;
 mod newton;
 mod paper;
+mod spatial;
 mod step_response;

@@ -365,6 +365,13 @@ fn a_missing_contact_is_counted() {
 #[test]
 fn json_reactions_parse_back() {
     insta::glob!("../../models", "*.toml", |path| {
+        let system = eom_model::load_file(path).unwrap();
+        if system.is_spatial() {
+            // Newton–Euler's free bodies are planar: a spatial model is refused, saying so.
+            let e = eom_mech::newton(&system).unwrap_err();
+            assert!(matches!(e, eom_mech::MechError::NotForNewton(_)), "{e}");
+            return;
+        }
         let eq = newton_path(path);
         let json = eom_report::json(&eq);
         assert_eq!(json["method"], "newton");

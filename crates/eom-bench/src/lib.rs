@@ -22,6 +22,7 @@ use eom_mech::chain::Base;
 use eom_sim::Dynamics;
 
 pub mod compiled;
+pub mod spatial;
 
 /// The chain sizes of the benchmark table.
 pub const SIZES: [usize; 7] = [1, 2, 4, 8, 16, 32, 64];

@@ -4,6 +4,7 @@
 //! ```text
 //! eom-bench one LINKS [cart|wheel] [--angles absolute|relative] [--budget SECONDS] [--jacobians]
 //! eom-bench model LINKS [cart|wheel] [--angles absolute|relative]   # the model file
+//! eom-bench one|model LINKS --spatial [--joint two-axis|spherical] [--method kane|lagrange]
 //! eom-bench step RTOL                                                # seconds per solve
 //! ```
 //!
@@ -70,6 +71,29 @@ fn run() -> Result<()> {
         },
         None => eom_mech::Method::Lagrange,
     };
+    if args.iter().any(|a| a == "--spatial") {
+        let joint = match args.iter().position(|a| a == "--joint") {
+            Some(k) => {
+                let name = args.get(k + 1).context("--joint two-axis|spherical")?;
+                eom_model::SpatialJoint::parse(name).with_context(|| {
+                    format!("--joint is `two-axis` or `spherical`, not `{name}`")
+                })?
+            }
+            None => eom_model::SpatialJoint::TwoAxis,
+        };
+        let method =
+            if args.iter().any(|a| a == "--method") { method } else { eom_mech::Method::Kane };
+        match args[0].as_str() {
+            "one" => {
+                let budget = Duration::from_secs_f64(budget);
+                let m = eom_bench::spatial::measure(links, joint, budget, jacobians, method)?;
+                println!("{m}");
+            }
+            "model" => print!("{}", eom_model::spatial_chain_file(links, joint)),
+            other => bail!("unknown command `{other}`"),
+        }
+        return Ok(());
+    }
     match args[0].as_str() {
         "one" => {
             let mut m = eom_bench::measure_by(

@@ -266,7 +266,7 @@ pub fn chain_in(base: Base, angles: Angles, links_spec: &[Link]) -> Result<Syste
     let ex = &mut sys.exprs;
     let zero = ex.zero();
     let down = ex.neg(g);
-    sys.gravity = [zero, down];
+    sys.gravity = [zero, down, zero];
 
     match base {
         Base::Cart => {

@@ -25,7 +25,12 @@ pub(crate) fn check(eq: &Equations) -> Result<(), MechError> {
     }
     let coords = eq.coordinates();
     let mut seed = 0x00c0_ffee_u64;
-    for sample in 0..SAMPLES {
+    // Angles of a sequence of rotations are singular where two axes line up (z–x–z Euler
+    // angles at θ = 0, a gimbal lock): `M` is singular there by the choice of coordinates,
+    // not by the model. A spatial model is checked at the seeded configurations only,
+    // where the chance of landing on such a set is nil.
+    let first = usize::from(eq.system.is_spatial());
+    for sample in first..SAMPLES {
         let values: Vec<f64> = coords
             .iter()
             .map(|_| if sample == 0 { 0.0 } else { -3.0 + 6.0 * next_unit(&mut seed) })

@@ -92,6 +92,10 @@ pub struct Equations {
     pub generalized_forces: Vec<Id>,
     /// Each body's kinematics and energies (every method computes them).
     pub bodies: Vec<BodyTerms>,
+    /// Each frame's rotation and angular velocity (spatial models).
+    pub frames: Vec<crate::FrameTerms>,
+    /// Each spatial body's kinematics and energies.
+    pub solids: Vec<SolidTerms>,
     /// Each load's virtual work (every method computes it).
     pub loads: Vec<LoadTerms>,
     /// The steps particular to the method that derived the equations.
@@ -190,6 +194,41 @@ pub struct BodyTerms {
     pub potential_energy: Id,
 }
 
+/// A spatial body's kinematics and energies.
+#[derive(Clone, Debug)]
+pub struct SolidTerms {
+    /// The body's name.
+    pub name: String,
+    /// Centre-of-mass position, ground components.
+    pub position: crate::Vec3,
+    /// Centre-of-mass velocity, ground components.
+    pub velocity: crate::Vec3,
+    /// Angular velocity in the body frame's components (`None` for a point mass).
+    pub angular_velocity: Option<crate::Vec3>,
+    /// `½ m v·v + ½ ω·I ω`.
+    pub kinetic_energy: Id,
+    /// Gravitational potential energy `−m g·r`.
+    pub potential_energy: Id,
+}
+
+/// A force 3-vector at a point, as it enters eq. (10).
+#[derive(Clone, Debug)]
+pub struct SpatialPointForce {
+    /// `F_k`, ground components.
+    pub force: crate::Vec3,
+    /// `r_k`, ground components.
+    pub point: crate::Vec3,
+}
+
+/// A torque 3-vector on a spatial body, in the body frame's components.
+#[derive(Clone, Debug)]
+pub struct SpatialBodyTorque {
+    /// The body.
+    pub body: String,
+    /// The torque, body-frame components.
+    pub torque: crate::Vec3,
+}
+
 /// A force at a point, as it enters eq. (10).
 #[derive(Clone, Debug)]
 pub struct PointForce {
@@ -258,6 +297,10 @@ pub struct LoadTerms {
     pub forces: Vec<PointForce>,
     /// Torques on bodies (a torque, and its reaction).
     pub torques: Vec<BodyTorque>,
+    /// Forces 3-vectors at points (spatial models).
+    pub spatial_forces: Vec<SpatialPointForce>,
+    /// Torque 3-vectors on spatial bodies (a torque, and its reaction).
+    pub spatial_torques: Vec<SpatialBodyTorque>,
     /// Potential energy it adds (springs).
     pub potential: Option<Id>,
     /// Dissipation function it adds (dampers).

@@ -9,6 +9,23 @@ pub enum MechError {
         /// The name.
         name: String,
     },
+    /// A frame or body names a frame that does not exist.
+    #[error("`{of}` names the frame `{name}`, which is not declared")]
+    UnknownFrame {
+        /// The frame named.
+        name: String,
+        /// Who names it.
+        of: String,
+    },
+    /// Frames whose parents form a cycle.
+    #[error("the frames {} are each other's parents: a cycle, where every frame must descend from the ground", frames.join(" → "))]
+    FrameCycle {
+        /// The frames of the cycle, the first repeated at the end.
+        frames: Vec<String>,
+    },
+    /// A planar load or body in a spatial model, or a spatial one in a planar model.
+    #[error("{0}")]
+    Dimension(String),
     /// A load names a body that does not exist.
     #[error("no body named `{name}`")]
     UnknownBody {
@@ -204,6 +221,9 @@ pub enum MechError {
     /// Kane's method as eom writes it does not apply to the system.
     #[error("Kane's method needs {0}")]
     NotForKane(String),
+    /// A system Newton–Euler does not cover yet.
+    #[error("Newton–Euler needs {0}")]
+    NotForNewton(String),
     /// An expression could not be evaluated (a missing value or a division by zero).
     #[error("{0}")]
     Eval(#[from] eom_sym::SymError),

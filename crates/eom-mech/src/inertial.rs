@@ -42,9 +42,16 @@ struct Component {
     acceleration: Id,
 }
 
-/// Whether the route applies: masses and inertias free of coordinates and their
-/// derivatives, positions and angles free of derivatives.
+/// Whether the route applies: a planar system whose masses and inertias are free of
+/// coordinates and their derivatives, and positions and angles free of derivatives.
 pub(crate) fn applies(system: &System) -> bool {
+    !system.is_spatial() && constant_inertia(system)
+}
+
+/// Whether masses and inertias are free of coordinates and their derivatives, and
+/// positions and angles (and the frames' orientations) free of derivatives: what the
+/// working form and Kane's method need.
+pub(crate) fn constant_inertia(system: &System) -> bool {
     let ex = &system.exprs;
     let moving = |e: Id| {
         ex.free_symbols(e).into_iter().any(|s| {
@@ -56,12 +63,22 @@ pub(crate) fn applies(system: &System) -> bool {
             .into_iter()
             .any(|s| matches!(ex.symbol_kind(s), SymbolKind::Derivative { .. }))
     };
-    system.bodies.iter().all(|b| {
-        !moving(b.mass)
-            && !b.inertia.is_some_and(moving)
-            && !b.position.iter().any(|&p| with_rates(p))
-            && !b.angle.is_some_and(with_rates)
-    })
+    let frames = system.frames.iter().all(|f| match &f.orientation {
+        crate::Orientation::Rotations(steps) => steps.iter().all(|&(_, a)| !with_rates(a)),
+        crate::Orientation::Matrix(c) => c.iter().flatten().all(|&x| !with_rates(x)),
+    });
+    frames
+        && system.bodies.iter().all(|b| {
+            !moving(b.mass)
+                && !b.inertia.is_some_and(moving)
+                && !b.position.iter().any(|&p| with_rates(p))
+                && !b.angle.is_some_and(with_rates)
+        })
+        && system.solids.iter().all(|b| {
+            !moving(b.mass)
+                && !b.inertia.iter().flatten().any(|&i| moving(i))
+                && !b.position.iter().any(|&p| with_rates(p))
+        })
 }
 
 /// The Lagrange terms and the residual of eq. (9) for every coordinate.
@@ -327,6 +344,7 @@ pub(crate) fn working_equations(
     ex: &mut Exprs,
     system: &System,
     bodies: &[BodyTerms],
+    solids: &[crate::SolidTerms],
     potentials: &[Id],
     generalized: &[Id],
     state: &crate::State,
@@ -346,9 +364,11 @@ pub(crate) fn working_equations(
             .iter()
             .all(|s| !coordinate_of.contains_key(s) && !state.speeds.contains(s))
     });
+    let g = system.gravity;
     let gravity: [Id; AXES] =
-        if constant_gravity { [system.gravity[0], system.gravity[1], zero] } else { [zero; AXES] };
-    let potentials = if constant_gravity { &potentials[bodies.len()..] } else { potentials };
+        if constant_gravity { [g[0], g[1], zero, g[2]] } else { [zero; AXES] };
+    let own = bodies.len() + system.solids.len();
+    let potentials = if constant_gravity { &potentials[own..] } else { potentials };
     // Per velocity component: its axis (x, y, rotation), weight, partials by speed, and
     // weight times the acceleration at u̇ = 0.
     let mut components: Vec<(usize, Id, Vec<Option<Id>>)> = Vec::new();
@@ -374,13 +394,46 @@ pub(crate) fn working_equations(
             components.push((axis, weight, partial));
         }
     }
+    // Spatial bodies: their centres of mass as components along x, y, z; their rotation,
+    // with an inertia tensor and the gyroscopic term, apart (below).
+    let mut rotations = Vec::new();
+    for (solid, terms) in system.solids.iter().zip(solids) {
+        for (k, axis) in [0, 1, 3].into_iter().enumerate() {
+            let velocity = terms.velocity[k];
+            if ex.is_zero(velocity) {
+                continue;
+            }
+            let partial: Vec<Option<Id>> = ex
+                .gradient(velocity, &state.speeds)
+                .into_iter()
+                .map(|d| (!ex.is_zero(d)).then_some(d))
+                .collect();
+            let acceleration = ex.dt(velocity);
+            let bias = ex.subs(acceleration, &at_rest);
+            let bias = ex.sub(bias, gravity[axis]);
+            biases.push(ex.mul2(solid.mass, bias));
+            components.push((axis, solid.mass, partial));
+        }
+        if let Some(w) = terms.angular_velocity {
+            rotations.push(rotation(ex, &solid.inertia, w, &state.speeds, &at_rest));
+        }
+    }
     let steps = nest_partials(ex, &mut components, n);
-    let mass_matrix = mass_matrix(ex, &components, &steps, n);
+    let mut mass_matrix = mass_matrix(ex, &components, &steps, n);
+    add_rotations(ex, &rotations, &mut mass_matrix);
     let mut f_terms: Vec<Vec<Id>> = vec![Vec::new(); n];
     for ((_, _, partial), &bias) in components.iter().zip(&biases) {
         for (r, pr) in partial.iter().enumerate() {
             if let Some(pr) = *pr {
                 let t = ex.mul2(bias, pr);
+                f_terms[r].push(ex.neg(t));
+            }
+        }
+    }
+    for rot in &rotations {
+        for (r, g) in rot.partial.iter().enumerate() {
+            if let Some(g) = g {
+                let t = crate::space::dot(ex, g, &rot.bias);
                 f_terms[r].push(ex.neg(t));
             }
         }
@@ -402,8 +455,74 @@ pub(crate) fn working_equations(
     (mass_matrix, forcing)
 }
 
-/// Axes of the velocity components: x, y, rotation.
-const AXES: usize = 3;
+/// Axes of the velocity components: x, y, a planar rotation, z.
+const AXES: usize = 4;
+
+/// A spatial body's rotation in the working form: per speed, the partial angular
+/// velocity `Gᵣ = ∂ω/∂uᵣ` and `I Gᵣ` (body-frame components), and the bias of Euler's
+/// equation `I ω̇|_{u̇=0} + ω × I ω`.
+struct Rotation {
+    partial: Vec<Option<crate::Vec3>>,
+    weighted: Vec<Option<crate::Vec3>>,
+    bias: crate::Vec3,
+}
+
+fn rotation(
+    ex: &mut Exprs,
+    inertia: &crate::Mat3,
+    w: crate::Vec3,
+    speeds: &[Symbol],
+    at_rest: &HashMap<Id, Id>,
+) -> Rotation {
+    let grads: Vec<Vec<Id>> = w.iter().map(|&c| ex.gradient(c, speeds)).collect();
+    let mut partial = Vec::with_capacity(speeds.len());
+    let mut weighted = Vec::with_capacity(speeds.len());
+    for ((&gx, &gy), &gz) in grads[0].iter().zip(&grads[1]).zip(&grads[2]) {
+        let g = [gx, gy, gz];
+        if g.iter().all(|&x| ex.is_zero(x)) {
+            partial.push(None);
+            weighted.push(None);
+        } else {
+            weighted.push(Some(crate::space::mat_vec(ex, inertia, &g)));
+            partial.push(Some(g));
+        }
+    }
+    let alpha = w.map(|c| {
+        let a = ex.dt(c);
+        ex.subs(a, at_rest)
+    });
+    let i_alpha = crate::space::mat_vec(ex, inertia, &alpha);
+    let i_w = crate::space::mat_vec(ex, inertia, &w);
+    let gyro = crate::space::cross(ex, &w, &i_w);
+    let bias = [0, 1, 2].map(|k| ex.add2(i_alpha[k], gyro[k]));
+    Rotation { partial, weighted, bias }
+}
+
+/// `M_rs += Σ Gᵣ·(I Gₛ)` over the spatial bodies' rotations.
+#[allow(clippy::needless_range_loop)] // r and s index the rotations' lists and M alike
+fn add_rotations(ex: &mut Exprs, rotations: &[Rotation], m: &mut [Vec<Id>]) {
+    if rotations.is_empty() {
+        return;
+    }
+    let n = m.len();
+    for r in 0..n {
+        for s in r..n {
+            let mut terms = Vec::new();
+            for rot in rotations {
+                if let (Some(g), Some(ig)) = (&rot.partial[r], &rot.weighted[s]) {
+                    terms.push(crate::space::dot(ex, g, ig));
+                }
+            }
+            if terms.is_empty() {
+                continue;
+            }
+            terms.push(m[r][s]);
+            let v = ex.add_grouped(&terms);
+            m[r][s] = v;
+            m[s][r] = v;
+        }
+    }
+}
 
 /// The differences `eᵣ` (per axis) of consecutive speeds' partial velocities, where one
 /// expression serves every component that moves with `uᵣ₊₁` (and each of them moves with

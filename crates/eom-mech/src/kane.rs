@@ -20,6 +20,8 @@ use crate::{Equations, MechError, System};
 pub struct KaneTerms {
     /// Per body, in model order.
     pub bodies: Vec<KaneBody>,
+    /// Per spatial body, in model order.
+    pub solids: Vec<KaneSolid>,
     /// `F_r`, per speed.
     pub active: Vec<Id>,
     /// `F_r*`, per speed.
@@ -41,11 +43,28 @@ pub struct KaneBody {
     pub angular_acceleration: Option<Id>,
 }
 
+/// A spatial body's terms in Kane's method.
+#[derive(Clone, Debug)]
+pub struct KaneSolid {
+    /// The body's name.
+    pub name: String,
+    /// `∂v/∂u_r` of its centre of mass, ground components, per speed.
+    pub partial_velocities: Vec<crate::Vec3>,
+    /// `∂ω/∂u_r`, body-frame components, per speed (`None` for a point mass).
+    pub partial_angular_velocities: Option<Vec<crate::Vec3>>,
+    /// The acceleration of its centre of mass, ground components.
+    pub acceleration: crate::Vec3,
+    /// `α = ω̇`, body-frame components (`None` for a point mass).
+    pub angular_acceleration: Option<crate::Vec3>,
+    /// Euler's `I α + ω × I ω`, body-frame components (`None` for a point mass).
+    pub inertia_torque: Option<crate::Vec3>,
+}
+
 /// Derives the equations of motion of `system` by Kane's method. Where the canonical form
 /// would be large (as [`crate::lagrange`] decides), the equations are the working form's,
 /// which are Kane's equations built without multiplying out, and no steps are recorded.
 pub fn kane(system: &System) -> Result<Equations, MechError> {
-    if !crate::inertial::applies(system) {
+    if !crate::inertial::constant_inertia(system) {
         return Err(MechError::NotForKane(
             "constant masses and inertias, and positions and angles that do not depend on \
              rates"
@@ -98,6 +117,54 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         });
     }
 
+    let mut solids = Vec::with_capacity(system.solids.len());
+    for (solid, terms) in system.solids.iter().zip(&energies.solids) {
+        let partial = |ex: &mut eom_sym::Exprs, v: &crate::Vec3| -> Vec<crate::Vec3> {
+            speeds
+                .iter()
+                .map(|&u| {
+                    v.map(|c| {
+                        let d = ex.diff(c, u);
+                        ex.canonical(d)
+                    })
+                })
+                .collect()
+        };
+        let canonical_dt = |ex: &mut eom_sym::Exprs, v: &crate::Vec3| {
+            v.map(|c| {
+                let a = ex.dt(c);
+                ex.canonical(a)
+            })
+        };
+        let partial_velocities = partial(ex, &terms.velocity);
+        let acceleration = canonical_dt(ex, &terms.velocity);
+        let (partial_angular_velocities, angular_acceleration, inertia_torque) =
+            match terms.angular_velocity {
+                Some(w) => {
+                    let alpha = canonical_dt(ex, &w);
+                    let inertia = solid.inertia.map(|row| row.map(|i| ex.canonical(i)));
+                    let i_alpha = crate::space::mat_vec(ex, &inertia, &alpha);
+                    let i_w = crate::space::mat_vec(ex, &inertia, &w);
+                    let gyro = crate::space::cross(ex, &w, &i_w);
+                    let torque = [0, 1, 2].map(|k| {
+                        let t = ex.add2(i_alpha[k], gyro[k]);
+                        ex.canonical(t)
+                    });
+                    (Some(partial(ex, &w)), Some(alpha), Some(torque))
+                }
+                None => (None, None, None),
+            };
+        solids.push(KaneSolid {
+            name: solid.name.clone(),
+            partial_velocities,
+            partial_angular_velocities,
+            acceleration,
+            angular_acceleration,
+            inertia_torque,
+        });
+    }
+    let solid_masses: Vec<Id> = system.solids.iter().map(|b| ex.canonical(b.mass)).collect();
+
     // The springs' potential (gravity is an active force below, not a potential).
     let springs: Vec<Id> = energies.loads.iter().filter_map(|l| l.potential).collect();
     let gravity = system.gravity.map(|g| ex.canonical(g));
@@ -132,6 +199,25 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
                 star.push(ex.canonical_product(&[inertia, alpha, pw[r]]));
             }
         }
+        for (k, &mass) in solids.iter().zip(&solid_masses) {
+            for ((&pv, &g), &a) in k.partial_velocities[r].iter().zip(&gravity).zip(&k.acceleration)
+            {
+                if ex.is_zero(pv) {
+                    continue;
+                }
+                if !ex.is_zero(g) {
+                    f.push(ex.canonical_product(&[mass, g, pv]));
+                }
+                star.push(ex.canonical_product(&[mass, a, pv]));
+            }
+            if let (Some(pw), Some(torque)) = (&k.partial_angular_velocities, k.inertia_torque) {
+                for (&p, &t) in pw[r].iter().zip(&torque) {
+                    if !ex.is_zero(p) && !ex.is_zero(t) {
+                        star.push(ex.canonical_product(&[t, p]));
+                    }
+                }
+            }
+        }
         let fr = ex.add(&f);
         let minus_star = ex.add(&star);
         let fr_star = ex.neg(minus_star);
@@ -148,7 +234,7 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         mass_matrix.push(row);
         forcing.push(f);
     }
-    let terms = KaneTerms { bodies, active, inertia };
+    let terms = KaneTerms { bodies, solids, active, inertia };
     s.finish(mass_matrix, forcing, generalized, energies, Derivation::Kane(Box::new(terms)))
 }
 

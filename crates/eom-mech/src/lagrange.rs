@@ -22,6 +22,13 @@ use crate::{Equations, Form, MechError, System};
 /// `cargo run --release -p eom-bench --example canonical_cost` measures it.
 pub const CANONICAL_MAX_TERMS: u64 = 500;
 
+/// [`CANONICAL_MAX_TERMS`] for a spatial model. The estimate counts the terms of products
+/// of rotation matrices before the harmonic form collapses them (`sin ψ sin θ` and
+/// `cos ψ cos θ` into one `cos(ψ − θ)`): the three-joint arm of `models/` is estimated at
+/// 635 terms, has 77, and takes 5 ms in canonical form. [`CANONICAL_BUDGET`] bounds the
+/// pass where the estimate is far off.
+pub const CANONICAL_MAX_TERMS_SPATIAL: u64 = 4000;
+
 /// A bound on the products of terms of the canonical route (see [`eom_sym::Budget`]), in
 /// case the estimate above is far off.
 pub const CANONICAL_BUDGET: u64 = 2_000_000;
@@ -70,7 +77,9 @@ fn canonical(system: &System, budget: Option<u64>) -> Result<Option<Equations>, 
 pub(crate) fn small(w: &Equations) -> bool {
     let mut roots: Vec<Id> = w.mass_matrix.iter().flatten().copied().collect();
     roots.extend(&w.forcing);
-    w.system.exprs.expanded_size(&roots) <= CANONICAL_MAX_TERMS
+    let bound =
+        if w.system.is_spatial() { CANONICAL_MAX_TERMS_SPATIAL } else { CANONICAL_MAX_TERMS };
+    w.system.exprs.expanded_size(&roots) <= bound
 }
 
 /// The working-form route: `M` and `F` from the bodies' velocities as built.
@@ -92,6 +101,7 @@ pub(crate) fn working_with(
         s.ex(),
         system,
         &energies.bodies,
+        &energies.solids,
         &energies.potential_parts,
         &generalized,
         &state,

@@ -62,6 +62,7 @@ mod newton;
 mod shape;
 mod skeleton;
 mod source;
+mod space;
 mod state;
 mod system;
 mod virtual_work;
@@ -69,10 +70,10 @@ mod virtual_work;
 pub use compare::{Agreement, compare};
 pub use equations::{
     BodyTerms, BodyTorque, Derivation, Equations, Form, LagrangeTerms, LoadClass, LoadTerms,
-    Method, PointForce,
+    Method, PointForce, SolidTerms, SpatialBodyTorque, SpatialPointForce,
 };
 pub use error::MechError;
-pub use kane::{KaneBody, KaneTerms, kane};
+pub use kane::{KaneBody, KaneSolid, KaneTerms, kane};
 pub use kinematics::{CheckKind, Constraint, PointCheck, check_constraints};
 pub use lagrange::{lagrange, lagrange_in};
 pub use newton::{
@@ -81,6 +82,10 @@ pub use newton::{
 };
 pub use shape::{Part, Shape};
 pub use source::{LOCATE_BUDGET, Largest, Source, largest_canonical};
+pub use space::{
+    Axis3, Frame, FrameTerms, Mat3, Orientation, Solid, Vec3, cross, dot, frame_terms, mat_mul,
+    mat_t_vec, mat_vec, simple_rotation, transpose,
+};
 pub use state::{Block, State};
 pub use system::{
     Body, Contact, ContactKind, Definition, Joint, JointKind, Load, LoadKind, Parameter, Quantity,

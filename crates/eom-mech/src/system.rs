@@ -116,6 +116,29 @@ pub enum LoadKind {
         /// The rate `v` (e.g. `dot(phi) - dot(psi)` for a bearing).
         rate: Id,
     },
+    /// A force 3-vector at a point, in a spatial model.
+    SpatialForce {
+        /// The force's components, in `frame` (the ground's when `None`).
+        force: crate::Vec3,
+        /// The frame the components are in.
+        frame: Option<String>,
+        /// Its point of application, ground components.
+        point: crate::Vec3,
+        /// The body it acts on (Newton–Euler needs it).
+        on: Option<String>,
+    },
+    /// A torque 3-vector on a spatial body; with `reaction`, the opposite torque acts on
+    /// that body (a motor in space: the stator sits on `reaction`).
+    SpatialTorque {
+        /// The body it drives.
+        on: String,
+        /// The torque's components, in `frame` (the ground's when `None`).
+        torque: crate::Vec3,
+        /// The frame the components are in.
+        frame: Option<String>,
+        /// The body that takes the reaction, if any.
+        reaction: Option<String>,
+    },
     /// A generalized force given directly for one coordinate.
     Generalized {
         /// The coordinate.
@@ -144,10 +167,15 @@ pub struct System {
     pub inputs: Vec<Quantity>,
     /// Named helper expressions.
     pub definitions: Vec<Definition>,
-    /// The gravitational acceleration vector `[g_x, g_y]`.
-    pub gravity: [Id; 2],
-    /// Bodies.
+    /// The gravitational acceleration vector `[g_x, g_y, g_z]` (`g_z` is zero in a planar
+    /// model).
+    pub gravity: [Id; 3],
+    /// Planar bodies.
     pub bodies: Vec<Body>,
+    /// Reference frames of a spatial model, each oriented from its parent.
+    pub frames: Vec<crate::Frame>,
+    /// Rigid bodies in space (a spatial model has these instead of `bodies`).
+    pub solids: Vec<crate::Solid>,
     /// Loads.
     pub loads: Vec<Load>,
     /// Joints between bodies (Newton–Euler: their reaction forces).
@@ -306,8 +334,10 @@ impl System {
             coordinates: Vec::new(),
             inputs: Vec::new(),
             definitions: Vec::new(),
-            gravity: [zero, zero],
+            gravity: [zero, zero, zero],
             bodies: Vec::new(),
+            frames: Vec::new(),
+            solids: Vec::new(),
             loads: Vec::new(),
             joints: Vec::new(),
             contacts: Vec::new(),
@@ -404,9 +434,52 @@ impl System {
         Ok(value)
     }
 
-    /// Sets the gravitational acceleration vector.
+    /// Sets the gravitational acceleration vector of a planar model.
     pub fn set_gravity(&mut self, gravity: [Id; 2]) {
+        self.gravity = [gravity[0], gravity[1], self.exprs.zero()];
+    }
+
+    /// Sets the gravitational acceleration 3-vector of a spatial model.
+    pub fn set_gravity_3(&mut self, gravity: crate::Vec3) {
         self.gravity = gravity;
+    }
+
+    /// Whether the model is spatial: it has frames or bodies in space.
+    pub fn is_spatial(&self) -> bool {
+        !self.solids.is_empty() || !self.frames.is_empty()
+    }
+
+    /// Adds a reference frame.
+    pub fn add_frame(&mut self, frame: crate::Frame) -> Result<(), MechError> {
+        if self.frames.iter().any(|f| f.name == frame.name) {
+            return Err(MechError::Duplicate { name: frame.name });
+        }
+        self.frames.push(frame);
+        Ok(())
+    }
+
+    /// Adds a rigid body in space. Its frame must exist.
+    pub fn add_solid(&mut self, solid: crate::Solid) -> Result<(), MechError> {
+        if self.solids.iter().any(|b| b.name == solid.name)
+            || self.bodies.iter().any(|b| b.name == solid.name)
+        {
+            return Err(MechError::Duplicate { name: solid.name });
+        }
+        if let Some(f) = &solid.frame
+            && !self.frames.iter().any(|x| &x.name == f)
+        {
+            return Err(MechError::UnknownFrame { name: f.clone(), of: solid.name.clone() });
+        }
+        self.solids.push(solid);
+        Ok(())
+    }
+
+    /// The spatial body of that name.
+    pub fn solid(&self, name: &str) -> Result<&crate::Solid, MechError> {
+        self.solids
+            .iter()
+            .find(|b| b.name == name)
+            .ok_or_else(|| MechError::UnknownBody { name: name.to_string() })
     }
 
     /// Adds a rigid body.

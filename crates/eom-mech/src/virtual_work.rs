@@ -5,13 +5,16 @@
 
 use eom_sym::{Exprs, Id, Symbol};
 
-use crate::equations::{BodyTorque, Form, LoadClass, LoadTerms, PointForce};
+use crate::equations::{
+    BodyTorque, Form, LoadClass, LoadTerms, PointForce, SpatialBodyTorque, SpatialPointForce,
+};
 use crate::{Load, LoadKind, MechError, System};
 
 /// The virtual work of one load, as generalized forces (eq. 10).
 pub(crate) fn load_terms(
     ex: &mut Exprs,
     system: &System,
+    space: (&[crate::FrameTerms], &[crate::SolidTerms]),
     load: &Load,
     q: &[Symbol],
     qd: &[Symbol],
@@ -24,6 +27,8 @@ pub(crate) fn load_terms(
         class: LoadClass::Force,
         forces: Vec::new(),
         torques: Vec::new(),
+        spatial_forces: Vec::new(),
+        spatial_torques: Vec::new(),
         potential: None,
         dissipation: None,
         generalized: vec![zero; q.len()],
@@ -53,6 +58,51 @@ pub(crate) fn load_terms(
                     torque: minus,
                     angle: angle_of(stator)?,
                 });
+            }
+        }
+        LoadKind::SpatialForce { force, frame, point, .. } => {
+            terms.class = LoadClass::Force;
+            let force = match frame {
+                Some(f) => {
+                    let r = frame_named(space.0, f, &load.name)?.to_ground;
+                    crate::space::mat_vec(ex, &r, force)
+                }
+                None => *force,
+            };
+            let force = force.map(|x| form.of(ex, x));
+            terms.spatial_forces.push(SpatialPointForce { force, point: *point });
+        }
+        LoadKind::SpatialTorque { on, torque, frame, reaction } => {
+            terms.class = if reaction.is_some() { LoadClass::Motor } else { LoadClass::Torque };
+            let mut push = |ex: &mut Exprs, body: &str, sign: bool| -> Result<(), MechError> {
+                let own = system.solid(body)?.frame.clone().ok_or_else(|| {
+                    MechError::BodyWithoutAngle { body: body.to_string(), load: load.name.clone() }
+                })?;
+                // The torque in the body frame's components: as given when given there,
+                // else rotated to the ground and from there into the body frame.
+                let t = if frame.as_deref() == Some(own.as_str()) {
+                    *torque
+                } else {
+                    let ground = match frame {
+                        Some(f) => {
+                            let r = frame_named(space.0, f, &load.name)?.to_ground;
+                            crate::space::mat_vec(ex, &r, torque)
+                        }
+                        None => *torque,
+                    };
+                    let r = frame_named(space.0, &own, &load.name)?.to_ground;
+                    crate::space::mat_t_vec(ex, &r, &ground)
+                };
+                let t = t.map(|x| {
+                    let x = if sign { x } else { ex.neg(x) };
+                    form.of(ex, x)
+                });
+                terms.spatial_torques.push(SpatialBodyTorque { body: body.to_string(), torque: t });
+                Ok(())
+            };
+            push(ex, on, true)?;
+            if let Some(stator) = reaction {
+                push(ex, stator, false)?;
             }
         }
         LoadKind::Couple { on, torque, radius } => {
@@ -117,8 +167,35 @@ pub(crate) fn load_terms(
             let d = ex.diff(bt.angle, qi);
             parts.push(ex.mul2(bt.torque, d));
         }
+        for pf in &terms.spatial_forces {
+            for axis in 0..3 {
+                let d = ex.diff(pf.point[axis], qi);
+                parts.push(ex.mul2(pf.force[axis], d));
+            }
+        }
+        // τ·∂ω/∂q̇ᵢ, ω in the body frame's components as the torque is.
+        for bt in &terms.spatial_torques {
+            let b = system.solids.iter().position(|b| b.name == bt.body).expect("checked above");
+            let w = space.1[b].angular_velocity.expect("a body with a frame");
+            for (&wk, &tk) in w.iter().zip(&bt.torque) {
+                let d = ex.diff(wk, qd[i]);
+                parts.push(ex.mul2(tk, d));
+            }
+        }
         let total = ex.add(&parts);
         terms.generalized[i] = form.of(ex, total);
     }
     Ok(terms)
+}
+
+/// The derived frame of that name, named by load `load`.
+fn frame_named<'a>(
+    frames: &'a [crate::FrameTerms],
+    name: &str,
+    load: &str,
+) -> Result<&'a crate::FrameTerms, MechError> {
+    frames
+        .iter()
+        .find(|f| f.name == name)
+        .ok_or_else(|| MechError::UnknownFrame { name: name.to_string(), of: load.to_string() })
 }

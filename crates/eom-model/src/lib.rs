@@ -13,10 +13,12 @@ mod diag;
 mod load;
 mod names;
 mod raw;
+mod spatial_chain;
 pub mod units;
 mod write;
 
 pub use derive::{DeriveError, at_expression, derive, derive_file, derive_str};
 pub use diag::{Diagnostic, ModelError, line_col};
 pub use load::{load_file, load_str};
+pub use spatial_chain::{SpatialJoint, spatial_chain_file};
 pub use write::{chain_file, chain_file_in, to_toml};

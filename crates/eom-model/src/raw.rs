@@ -21,6 +21,10 @@ pub(crate) struct RawModel {
     #[serde(default)]
     pub definitions: Vec<Spanned<RawDefinition>>,
     #[serde(default)]
+    pub frames: Vec<Spanned<RawFrame>>,
+    #[serde(default)]
+    pub points: Vec<Spanned<RawPoint>>,
+    #[serde(default)]
     pub bodies: Vec<Spanned<RawBody>>,
     #[serde(default)]
     pub loads: Vec<Spanned<RawLoad>>,
@@ -66,6 +70,35 @@ pub(crate) struct RawBody {
     pub inertia: Option<Text>,
     pub position: Option<Spanned<Vec<Text>>>,
     pub angle: Option<Text>,
+    pub frame: Option<Text>,
+    pub at: Option<Text>,
+    pub moments: Option<Spanned<Vec<Text>>>,
+    pub products: Option<Spanned<Vec<Text>>>,
+    pub tensor: Option<Spanned<Vec<Spanned<Vec<Text>>>>>,
+    pub description: Option<Text>,
+}
+
+/// A reference frame of a spatial model, oriented from its parent.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFrame {
+    pub name: Text,
+    pub parent: Option<Text>,
+    pub rotations: Option<Spanned<Vec<Spanned<Vec<Text>>>>>,
+    pub matrix: Option<Spanned<Vec<Spanned<Vec<Text>>>>>,
+    pub description: Option<Text>,
+}
+
+/// A named point of a spatial model: another point plus an offset in a frame.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawPoint {
+    pub name: Text,
+    pub from: Option<Text>,
+    pub offset: Spanned<Vec<Text>>,
+    pub frame: Option<Text>,
+    /// For the reader of the file: points are lowered to positions, not kept.
+    #[allow(dead_code)]
     pub description: Option<Text>,
 }
 
@@ -89,6 +122,9 @@ pub(crate) struct RawLoad {
     pub rate: Option<Text>,
     pub coordinate: Option<Text>,
     pub value: Option<Text>,
+    pub frame: Option<Text>,
+    pub axis: Option<Text>,
+    pub at: Option<Text>,
 }
 
 /// A joint between two bodies (or a body and the ground).

@@ -6,7 +6,7 @@
 
 use std::fmt::Write;
 
-use eom_mech::{ContactKind, JointKind, LoadKind, ReactionComponent, Shape, System};
+use eom_mech::{ContactKind, JointKind, LoadKind, Orientation, ReactionComponent, Shape, System};
 use eom_sym::Id;
 
 /// The model file of `sys`, starting with `header` as `#` comment lines (may be empty).
@@ -31,8 +31,14 @@ pub fn to_toml(sys: &System, header: &str) -> String {
     if !sys.description.is_empty() {
         let _ = writeln!(out, "description = {}", quote(&sys.description));
     }
-    if sys.gravity.iter().any(|&g| !ex.is_zero(g)) {
-        let _ = writeln!(out, "gravity = {}", vector(sys.gravity));
+    let vector3 = |v: [Id; 3]| {
+        let items: Vec<String> = v.iter().map(|&x| quote(&ex.to_text(x))).collect();
+        format!("[{}]", items.join(", "))
+    };
+    if sys.is_spatial() {
+        let _ = writeln!(out, "gravity = {}", vector3(sys.gravity));
+    } else if sys.gravity.iter().any(|&g| !ex.is_zero(g)) {
+        let _ = writeln!(out, "gravity = {}", vector([sys.gravity[0], sys.gravity[1]]));
     }
     for p in &sys.parameters {
         let q = &p.quantity;
@@ -67,10 +73,63 @@ pub fn to_toml(sys: &System, header: &str) -> String {
         }
         optional(&mut out, "description", &b.description);
     }
+    for f in &sys.frames {
+        let _ = writeln!(out, "\n[[frames]]\nname = {}", quote(&f.name));
+        if let Some(p) = &f.parent {
+            let _ = writeln!(out, "parent = {}", quote(p));
+        }
+        match &f.orientation {
+            Orientation::Rotations(steps) => {
+                let steps: Vec<String> = steps
+                    .iter()
+                    .map(|(a, angle)| format!("[{}, {}]", quote(a.name()), expr(*angle)))
+                    .collect();
+                let _ = writeln!(out, "rotations = [{}]", steps.join(", "));
+            }
+            Orientation::Matrix(m) => {
+                let rows: Vec<String> = m.iter().map(|r| vector3(*r)).collect();
+                let _ = writeln!(out, "matrix = [{}]", rows.join(", "));
+            }
+        }
+        optional(&mut out, "description", &f.description);
+    }
+    for b in &sys.solids {
+        let _ = writeln!(out, "\n[[bodies]]\nname = {}\nmass = {}", quote(&b.name), expr(b.mass));
+        if let Some(f) = &b.frame {
+            let _ = writeln!(out, "frame = {}", quote(f));
+        }
+        let _ = writeln!(out, "position = {}", vector3(b.position));
+        let i = &b.inertia;
+        if i.iter().flatten().any(|&x| !ex.is_zero(x)) {
+            let _ = writeln!(out, "moments = {}", vector3([i[0][0], i[1][1], i[2][2]]));
+            if [i[0][1], i[1][2], i[0][2]].iter().any(|&x| !ex.is_zero(x)) {
+                let _ = writeln!(out, "products = {}", vector3([i[0][1], i[1][2], i[0][2]]));
+            }
+        }
+        optional(&mut out, "description", &b.description);
+    }
     for l in &sys.loads {
+        // A torque 3-vector is written as one torque about each axis it has.
+        if let LoadKind::SpatialTorque { on, torque, frame, reaction } = &l.kind {
+            for (k, &t) in torque.iter().enumerate() {
+                if ex.is_zero(t) {
+                    continue;
+                }
+                let _ = writeln!(out, "\n[[loads]]\ntype = \"torque\"");
+                optional(&mut out, "name", &l.name);
+                let _ = writeln!(out, "on = {}\ntorque = {}", quote(on), expr(t));
+                let _ = writeln!(out, "axis = {}", quote(["x", "y", "z"][k]));
+                let _ = writeln!(out, "frame = {}", quote(frame.as_deref().unwrap_or("ground")));
+                if let Some(r) = reaction {
+                    let _ = writeln!(out, "reaction = {}", quote(r));
+                }
+                optional(&mut out, "description", &l.description);
+            }
+            continue;
+        }
         let kind = match &l.kind {
-            LoadKind::Force { .. } => "force",
-            LoadKind::Torque { .. } => "torque",
+            LoadKind::Force { .. } | LoadKind::SpatialForce { .. } => "force",
+            LoadKind::Torque { .. } | LoadKind::SpatialTorque { .. } => "torque",
             LoadKind::Couple { .. } => "couple",
             LoadKind::Spring { .. } => "spring",
             LoadKind::Damper { .. } => "damper",
@@ -85,6 +144,16 @@ pub fn to_toml(sys: &System, header: &str) -> String {
                 }
                 let _ = writeln!(out, "force = {}\npoint = {}", vector(*force), vector(*point));
             }
+            LoadKind::SpatialForce { force, frame, point, on } => {
+                if let Some(on) = on {
+                    let _ = writeln!(out, "on = {}", quote(on));
+                }
+                let _ = writeln!(out, "force = {}\npoint = {}", vector3(*force), vector3(*point));
+                if let Some(f) = frame {
+                    let _ = writeln!(out, "frame = {}", quote(f));
+                }
+            }
+            LoadKind::SpatialTorque { .. } => unreachable!("written above"),
             LoadKind::Torque { on, torque, reaction } => {
                 let _ = writeln!(out, "on = {}\ntorque = {}", quote(on), expr(*torque));
                 if let Some(r) = reaction {

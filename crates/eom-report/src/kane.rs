@@ -54,15 +54,26 @@ pub(crate) fn kane_blocks(d: &mut Document, eq: &Equations) {
             }
         }
     }
+    lines.extend(crate::space::kane_partials(ex, &terms.solids, &u));
     d.math(lines);
 
     d.heading("Accelerations");
-    let rows =
-        terms.bodies.iter().map(|b| (b.name.as_str(), b.acceleration, b.angular_acceleration));
-    d.math(per_body(ex, rows, "\\ddot{\\boldsymbol{r}}", "\\dot\\omega"));
+    if terms.solids.is_empty() {
+        let rows =
+            terms.bodies.iter().map(|b| (b.name.as_str(), b.acceleration, b.angular_acceleration));
+        d.math(per_body(ex, rows, "\\ddot{\\boldsymbol{r}}", "\\dot\\omega"));
+    } else {
+        d.para("Of each centre of mass (ground components) and each body's angular acceleration $\\boldsymbol{\\alpha} = \\dot{\\boldsymbol{\\omega}}$ (its frame's components, where the derivative in the body and in the ground are the same), with Euler's inertia torque $I \\boldsymbol{\\alpha} + \\boldsymbol{\\omega} \\times I \\boldsymbol{\\omega}$:".to_string());
+        d.math(crate::space::kane_accelerations(ex, &terms.solids));
+    }
 
     d.heading("Generalized active forces");
-    d.para("$F_r = \\sum_k \\boldsymbol{F}_k \\cdot \\frac{\\partial \\boldsymbol{v}_k}{\\partial u_r} + \\sum_j \\tau_j \\frac{\\partial \\omega_j}{\\partial u_r} + \\sum_b m_b\\, \\boldsymbol{g} \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial u_r} - \\frac{\\partial \\Pi_\\mathrm{springs}}{\\partial q_r}$: each load's contribution is its virtual work per speed, as in eq. (10) with $u = \\dot q$ (so its part of $F_r$ is $Q_r$), and gravity acts at each centre of mass. Reaction forces of ideal constraints contribute nothing.".to_string());
+    let torque_term = if terms.solids.is_empty() {
+        "\\sum_j \\tau_j \\frac{\\partial \\omega_j}{\\partial u_r}"
+    } else {
+        "\\sum_j \\boldsymbol{\\tau}_j \\cdot \\frac{\\partial \\boldsymbol{\\omega}_j}{\\partial u_r}"
+    };
+    d.para(format!("$F_r = \\sum_k \\boldsymbol{{F}}_k \\cdot \\frac{{\\partial \\boldsymbol{{v}}_k}}{{\\partial u_r}} + {torque_term} + \\sum_b m_b\\, \\boldsymbol{{g}} \\cdot \\frac{{\\partial \\dot{{\\boldsymbol{{r}}}}_b}}{{\\partial u_r}} - \\frac{{\\partial \\Pi_\\mathrm{{springs}}}}{{\\partial q_r}}$: each load's contribution is its virtual work per speed, as in eq. (10) with $u = \\dot q$ (so its part of $F_r$ is $Q_r$), and gravity acts at each centre of mass. Reaction forces of ideal constraints contribute nothing."));
     for l in &eq.loads {
         load_section(d, ex, l, &q, &u);
     }
@@ -71,7 +82,11 @@ pub(crate) fn kane_blocks(d: &mut Document, eq: &Equations) {
     d.math(lines.collect());
 
     d.heading("Generalized inertia forces");
-    d.para("$F_r^* = -\\sum_b \\left(m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial u_r} + \\Theta_b\\, \\dot\\omega_b \\frac{\\partial \\omega_b}{\\partial u_r}\\right)$:".to_string());
+    if terms.solids.is_empty() {
+        d.para("$F_r^* = -\\sum_b \\left(m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial u_r} + \\Theta_b\\, \\dot\\omega_b \\frac{\\partial \\omega_b}{\\partial u_r}\\right)$:".to_string());
+    } else {
+        d.para("$F_r^* = -\\sum_b \\left(m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial u_r} + \\left(I_b \\boldsymbol{\\alpha}_b + \\boldsymbol{\\omega}_b \\times I_b \\boldsymbol{\\omega}_b\\right) \\cdot \\frac{\\partial \\boldsymbol{\\omega}_b}{\\partial u_r}\\right)$:".to_string());
+    }
     let lines =
         q.iter().zip(&terms.inertia).map(|(qr, &f)| format!("F^*_{{{qr}}} &= {}", tex(ex, f)));
     d.math(lines.collect());

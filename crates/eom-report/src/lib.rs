@@ -13,6 +13,7 @@ mod doc;
 mod json;
 mod kane;
 mod newton;
+mod space;
 mod steps;
 mod text;
 

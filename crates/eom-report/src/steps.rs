@@ -36,11 +36,17 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     let mut d = head(eq, "Derivation by Lagrange's equations");
 
     d.heading("Kinetic energy");
-    d.para("$K = \\sum_b \\tfrac12 m_b\\, \\dot{\\boldsymbol{r}}_b^2 + \\tfrac12 \\Theta_b\\, \\omega_b^2$ (eq. 12):".to_string());
+    if sys.is_spatial() {
+        d.para("$K = \\sum_b \\tfrac12 m_b\\, \\dot{\\boldsymbol{r}}_b^2 + \\tfrac12 \\boldsymbol{\\omega}_b \\cdot I_b\\, \\boldsymbol{\\omega}_b$, with $\\boldsymbol{\\omega}_b$ and the inertia tensor $I_b$ about the centre of mass in the body's frame (eq. 12 in space):".to_string());
+    } else {
+        d.para("$K = \\sum_b \\tfrac12 m_b\\, \\dot{\\boldsymbol{r}}_b^2 + \\tfrac12 \\Theta_b\\, \\omega_b^2$ (eq. 12):".to_string());
+    }
     let mut lines: Vec<String> = eq
         .bodies
         .iter()
-        .map(|b| format!("K{} &= {}", sub(&b.name), tex(ex, b.kinetic_energy)))
+        .map(|b| (&b.name, b.kinetic_energy))
+        .chain(eq.solids.iter().map(|b| (&b.name, b.kinetic_energy)))
+        .map(|(name, k)| format!("K{} &= {}", sub(name), tex(ex, k)))
         .collect();
     lines.push(format!("K &= {}", tex(ex, eq.kinetic_energy)));
     d.math(lines);
@@ -50,8 +56,10 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     let mut lines: Vec<String> = eq
         .bodies
         .iter()
-        .filter(|b| !ex.is_zero(b.potential_energy))
-        .map(|b| format!("\\Pi{} &= {}", sub(&b.name), tex(ex, b.potential_energy)))
+        .map(|b| (&b.name, b.potential_energy))
+        .chain(eq.solids.iter().map(|b| (&b.name, b.potential_energy)))
+        .filter(|&(_, p)| !ex.is_zero(p))
+        .map(|(name, p)| format!("\\Pi{} &= {}", sub(name), tex(ex, p)))
         .collect();
     for l in &eq.loads {
         if let Some(p) = l.potential {
@@ -62,7 +70,11 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     d.math(lines);
 
     d.heading("Generalized forces");
-    d.para("By virtual work, $Q_i = \\sum_k \\boldsymbol{F}_k^\\mathsf{T} \\frac{\\partial \\boldsymbol{r}_k}{\\partial q_i} + \\sum_j \\tau_j \\frac{\\partial \\theta_j}{\\partial q_i}$ (eq. 10); reaction forces of ideal constraints do no virtual work.".to_string());
+    if sys.is_spatial() {
+        d.para("By virtual work, $Q_i = \\sum_k \\boldsymbol{F}_k \\cdot \\frac{\\partial \\boldsymbol{r}_k}{\\partial q_i} + \\sum_j \\boldsymbol{\\tau}_j \\cdot \\frac{\\partial \\boldsymbol{\\omega}_j}{\\partial \\dot q_i}$ (eq. 10 in space, each torque and angular velocity in its body's frame); reaction forces of ideal constraints do no virtual work.".to_string());
+    } else {
+        d.para("By virtual work, $Q_i = \\sum_k \\boldsymbol{F}_k^\\mathsf{T} \\frac{\\partial \\boldsymbol{r}_k}{\\partial q_i} + \\sum_j \\tau_j \\frac{\\partial \\theta_j}{\\partial q_i}$ (eq. 10); reaction forces of ideal constraints do no virtual work.".to_string());
+    }
     for l in &eq.loads {
         load_section(&mut d, ex, l, &q, &qd);
     }
@@ -173,6 +185,24 @@ pub(crate) fn head(eq: &Equations, how: &str) -> Document {
         d.para(assumption(ex, l));
     }
 
+    if sys.is_spatial() {
+        crate::space::frames_section(&mut d, eq);
+        d.heading("Positions");
+        d.para("Centre-of-mass positions of the bodies, ground components:".to_string());
+        let rows = eq.solids.iter().map(|b| (b.name.as_str(), b.position, None));
+        d.math(crate::space::per_solid(ex, rows, "\\boldsymbol{r}", "\\boldsymbol{\\omega}"));
+        d.heading("Velocities");
+        d.para("Velocities of the centres of mass (ground components) and angular velocities (each body's frame's components):".to_string());
+        let rows = eq.solids.iter().map(|b| (b.name.as_str(), b.velocity, b.angular_velocity));
+        d.math(crate::space::per_solid(
+            ex,
+            rows,
+            "\\dot{\\boldsymbol{r}}",
+            "\\boldsymbol{\\omega}",
+        ));
+        return d;
+    }
+
     d.heading("Positions");
     d.para("Centre-of-mass positions and angles of the bodies (eq. 1):".to_string());
     let rows = eq.bodies.iter().map(|b| (b.name.as_str(), b.position, b.angle));
@@ -246,6 +276,9 @@ pub(crate) fn row_equation(eq: &Equations, i: usize) -> String {
 
 /// The physical assumption a load encodes, in words.
 fn assumption(ex: &Exprs, l: &LoadTerms) -> String {
+    if !l.spatial_torques.is_empty() || !l.spatial_forces.is_empty() {
+        return crate::space::assumption(ex, l);
+    }
     match l.class {
         LoadClass::Torque => {
             let t = &l.torques[0];
@@ -289,6 +322,11 @@ pub(crate) fn load_section(
     q: &[String],
     qd: &[String],
 ) {
+    if !l.spatial_torques.is_empty() || !l.spatial_forces.is_empty() {
+        d.para(assumption(ex, l));
+        d.math(crate::space::load_lines(ex, l, q, qd));
+        return;
+    }
     let qlines = |prefix: &dyn Fn(usize) -> String| -> Vec<String> {
         (0..q.len())
             .map(|i| format!("Q_{{{}}} &= {} = {}", q[i], prefix(i), tex(ex, l.generalized[i])))

@@ -98,6 +98,9 @@ fn applied(
                     Some(*point),
                 );
             }
+            LoadKind::SpatialForce { .. } | LoadKind::SpatialTorque { .. } => {
+                return Err(no_form("spatial load", "Newton–Euler's free bodies are planar"));
+            }
             LoadKind::Couple { on, .. } => {
                 let i = body_index(on)?;
                 for pf in &terms.forces {

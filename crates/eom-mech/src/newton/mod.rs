@@ -40,6 +40,13 @@ use crate::{Equations, MechError, System};
 /// unknowns), every force load with its body (`on`), and springs and dampers only as
 /// torques between two bodies' angles; a generalized force has no free-body form.
 pub fn newton(system: &System) -> Result<Equations, MechError> {
+    if system.is_spatial() {
+        return Err(MechError::NotForNewton(
+            "a planar model: its free bodies are planar (m r̈ = ΣF, Θ θ̈ = ΣM), and this \
+             model is spatial; derive it by Lagrange's equations or Kane's method"
+                .into(),
+        ));
+    }
     let mut s = Skeleton::new(system, crate::Form::Canonical)?;
     let outer = s.ex().set_budget(Some(CANONICAL_BUDGET));
     let result = derive(&mut s, system);

@@ -24,6 +24,26 @@ impl Loader<'_> {
             return;
         }
         self.bodies.insert(name.clone(), b.name.span());
+        let spatial_keys = [
+            ("frame", b.frame.as_ref().map(|t| t.span())),
+            ("at", b.at.as_ref().map(|t| t.span())),
+            ("moments", b.moments.as_ref().map(|t| t.span())),
+            ("products", b.products.as_ref().map(|t| t.span())),
+            ("tensor", b.tensor.as_ref().map(|t| t.span())),
+        ];
+        let mut planar = true;
+        for (key, at) in spatial_keys {
+            if let Some(at) = at {
+                self.diags.push(
+                    Diagnostic::new(format!("`{key}` is for spatial models, and this model is planar"), at)
+                        .help("a planar body has an `inertia` and an `angle`; give gravity three components to make the model spatial"),
+                );
+                planar = false;
+            }
+        }
+        if !planar {
+            return;
+        }
         // Every missing key is reported, then every expression read.
         let mut complete = true;
         if b.mass.is_none() && !self.misspelt_in("mass", &span) {

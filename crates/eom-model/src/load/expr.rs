@@ -141,7 +141,12 @@ impl Loader<'_> {
                     ),
                     v.span(),
                 )
-                .help("the model is planar: give the x and y components"),
+                .help(if items.len() == 3 {
+                    "the model is planar: give the x and y components (a 3-vector needs a \
+                     spatial model, whose gravity has three components)"
+                } else {
+                    "the model is planar: give the x and y components"
+                }),
             );
             return None;
         }

@@ -27,6 +27,9 @@ keys![
     Rate(rate),
     Coordinate(coordinate),
     Value(value),
+    Frame(frame),
+    Axis(axis),
+    At(at),
 ];
 
 /// One kind of load: its `type`, its keys and what builds it.
@@ -48,15 +51,15 @@ kinds![
     LoadEntry {
         kind: LoadType::Force,
         name: "force",
-        required: &[LoadKey::Force, LoadKey::Point],
-        optional: &[LoadKey::On],
+        required: &[LoadKey::Force],
+        optional: &[LoadKey::Point, LoadKey::On, LoadKey::Frame, LoadKey::At],
         build: force
     },
     LoadEntry {
         kind: LoadType::Torque,
         name: "torque",
         required: &[LoadKey::On, LoadKey::Torque],
-        optional: &[LoadKey::Reaction],
+        optional: &[LoadKey::Reaction, LoadKey::Axis, LoadKey::Frame],
         build: torque
     },
     LoadEntry {
@@ -99,7 +102,9 @@ impl Loader<'_> {
         let Some(load_kind) = (kind.entry().build)(self, l) else { return };
         let l = l.get_ref();
         let on = match &load_kind {
-            LoadKind::Torque { on, .. } | LoadKind::Couple { on, .. } => format!(" on {on}"),
+            LoadKind::Torque { on, .. }
+            | LoadKind::Couple { on, .. }
+            | LoadKind::SpatialTorque { on, .. } => format!(" on {on}"),
             LoadKind::Generalized { coordinate, .. } => format!(" on {coordinate}"),
             _ => String::new(),
         };
@@ -117,6 +122,22 @@ impl Loader<'_> {
     /// `None` also for a body whose own table has errors (reported).
     fn load_body(&mut self, t: &Text, turning: Option<LoadType>) -> Option<String> {
         let name = self.body_named(t)?;
+        if self.spatial {
+            let body = self.sys.solids.iter().find(|b| b.name == name)?;
+            if let Some(kind) = turning
+                && body.frame.is_none()
+            {
+                self.diags.push(
+                    Diagnostic::new(
+                        format!("body `{name}` has no frame, so a `{}` cannot turn it", kind.name()),
+                        t.span(),
+                    )
+                    .help("give the body a `frame` (and its `moments`), or push it with a `force` load"),
+                );
+                return None;
+            }
+            return Some(name);
+        }
         let body = self.sys.bodies.iter().find(|b| b.name == name)?;
         if let Some(kind) = turning
             && body.angle.is_none()
@@ -175,8 +196,21 @@ fn given<T>(value: &Option<T>) -> &T {
 
 /// A force at a point; `on` names the body it acts on, which Newton–Euler needs.
 fn force(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
+    if me.spatial {
+        return spatial_force(me, table);
+    }
+    if !planar_keys(me, table) {
+        return None;
+    }
     let l = table.get_ref();
-    let (f, p) = (given(&l.force), given(&l.point));
+    let f = given(&l.force);
+    let Some(p) = &l.point else {
+        me.diags.push(
+            Diagnostic::new("the `force` load has no point", table.span())
+                .help("add `point = [\"x\", \"y\"]`, where the force acts"),
+        );
+        return None;
+    };
     let on = l.on.as_ref().map(|t| me.load_body(t, None));
     let (Some(force), Some(point)) = (me.vector(f, "a force"), me.vector(p, "a point")) else {
         return None;
@@ -198,6 +232,9 @@ fn force(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
 
 /// A torque on a body; with `reaction`, the opposite torque on that body (a motor's stator).
 fn torque(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
+    if !me.spatial && !planar_keys(me, table) {
+        return None;
+    }
     let l = table.get_ref();
     let on = me.load_body(given(&l.on), Some(LoadType::Torque));
     let reaction = l.reaction.as_ref().map(|t| (me.load_body(t, Some(LoadType::Torque)), t));
@@ -223,12 +260,87 @@ fn torque(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
         Some((None, _)) => return None,
         None => None,
     };
-    Some(LoadKind::Torque { on, torque, reaction })
+    if !me.spatial {
+        return Some(LoadKind::Torque { on, torque, reaction });
+    }
+    // In space: the torque `torque` about `axis` of `frame` (the driven body's frame when
+    // not given), e.g. a joint motor about the joint's axis.
+    let Some(axis_t) = &l.axis else {
+        me.diags.push(
+            Diagnostic::new("a torque in a spatial model needs an `axis`", table.span())
+                .help("add `axis = \"x\"`, `\"y\"` or `\"z\"`: the torque acts about that axis of `frame` (by default the frame of the body it drives)"),
+        );
+        return None;
+    };
+    let Some(axis) = eom_mech::Axis3::parse(axis_t.get_ref()) else {
+        me.diags.push(
+            Diagnostic::new(format!("`{}` is not an axis", axis_t.get_ref()), axis_t.span())
+                .help("a torque acts about the axis `x`, `y` or `z` of its frame"),
+        );
+        return None;
+    };
+    let frame = match &l.frame {
+        Some(t) => Some(me.frame_named(t)?).filter(|f| f != super::space::GROUND),
+        None => me.sys.solids.iter().find(|b| b.name == on).and_then(|b| b.frame.clone()),
+    };
+    let zero = me.sys.exprs.zero();
+    let mut vector = [zero; 3];
+    vector[axis.index()] = torque;
+    Some(LoadKind::SpatialTorque { on, torque: vector, frame, reaction })
+}
+
+/// A force 3-vector at a point of a spatial model.
+fn spatial_force(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
+    let l = table.get_ref();
+    let f = given(&l.force);
+    let on = l.on.as_ref().map(|t| me.load_body(t, None));
+    let force = me.vector3(f, "a force");
+    let frame = l.frame.as_ref().map(|t| me.frame_named(t));
+    let point =
+        me.position3(l.point.as_ref(), l.at.as_ref(), "the point of the force", table.span());
+    let (Some(force), Some(point)) = (force, point) else { return None };
+    let frame = match frame {
+        Some(Some(f)) => Some(f).filter(|f| f != super::space::GROUND),
+        Some(None) => return None,
+        None => None,
+    };
+    let on = match on {
+        Some(Some(b)) => Some(b),
+        Some(None) => return None,
+        None => None,
+    };
+    for (e, t) in force.iter().zip(f.get_ref()) {
+        me.expect_dim(*e, Dim::FORCE, t, "the force");
+    }
+    Some(LoadKind::SpatialForce { force, frame, point, on })
+}
+
+/// Whether a load of a planar model is free of the keys of spatial models (reported).
+fn planar_keys(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> bool {
+    let l = table.get_ref();
+    let mut ok = true;
+    for (key, t) in [("frame", &l.frame), ("axis", &l.axis), ("at", &l.at)] {
+        if let Some(t) = t {
+            me.diags.push(
+                Diagnostic::new(format!("`{key}` is for spatial models, and this model is planar"), t.span())
+                    .help("a planar torque turns its body's angle and a planar force acts at a `point`; give gravity three components to make the model spatial"),
+            );
+            ok = false;
+        }
+    }
+    ok
 }
 
 /// A torque on a body as the force couple of eq. (13), at the radius `radius`.
 fn couple(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
     let l = table.get_ref();
+    if me.spatial {
+        me.diags.push(
+            Diagnostic::new("a `couple` is planar, and this model is spatial", l.kind.span())
+                .help("in space, write the torque as a `torque` load about an `axis`"),
+        );
+        return None;
+    }
     let on = me.load_body(given(&l.on), Some(LoadType::Couple));
     let (torque_t, radius_t) = (given(&l.torque), given(&l.radius));
     let torque = me.expr(torque_t);

@@ -11,6 +11,7 @@ mod loads;
 mod quantities;
 mod read;
 mod shapes;
+mod space;
 
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
@@ -98,6 +99,13 @@ struct Loader<'a> {
     constraint_names: HashMap<String, Range<usize>>,
     /// Every expression parsed and where its string is, for the system's source.
     spans: Vec<(Id, Range<usize>)>,
+    /// Whether the model is spatial: its gravity has three components or it has frames.
+    spatial: bool,
+    /// The named points of a spatial model, ground components.
+    points: HashMap<String, eom_mech::Vec3>,
+    /// Every frame the file declares, with errors or not: a use of one whose table has
+    /// errors is not reported again.
+    frame_names: HashSet<String>,
 }
 
 impl<'a> Loader<'a> {
@@ -131,6 +139,10 @@ impl<'a> Loader<'a> {
             reactions: HashMap::new(),
             constraint_names: HashMap::new(),
             spans: Vec::new(),
+            spatial: !raw.frames.is_empty()
+                || raw.gravity.as_ref().is_some_and(|g| g.get_ref().len() == 3),
+            points: HashMap::new(),
+            frame_names: raw.frames.iter().map(|f| f.get_ref().name.get_ref().clone()).collect(),
         }
     }
 
@@ -167,9 +179,26 @@ impl<'a> Loader<'a> {
             );
         }
         self.definitions(&raw.definitions);
-        self.gravity(raw.gravity.as_ref());
-        for b in &raw.bodies {
-            self.body(b);
+        if self.spatial {
+            self.gravity3(raw.gravity.as_ref());
+            self.frames(&raw.frames);
+            self.points(&raw.points);
+            for b in &raw.bodies {
+                self.solid(b);
+            }
+        } else {
+            self.gravity(raw.gravity.as_ref());
+            for p in &raw.points {
+                self.diags.push(
+                    Diagnostic::new("points are for spatial models", p.get_ref().name.span()).help(
+                        "the model is planar: give gravity three components, or declare \
+                             frames, to make it spatial",
+                    ),
+                );
+            }
+            for b in &raw.bodies {
+                self.body(b);
+            }
         }
         // (not when a misspelt `[[bodie]]` is reported)
         if raw.bodies.is_empty() && !self.misspelt.iter().any(|(_, k)| k == "bodies") {
@@ -180,6 +209,26 @@ impl<'a> Loader<'a> {
         }
         for (k, l) in raw.loads.iter().enumerate() {
             self.load(l, k + 1);
+        }
+        if self.spatial {
+            let planar_only = [
+                ("joints", raw.joints.iter().map(|j| j.span()).collect::<Vec<_>>()),
+                ("contacts", raw.contacts.iter().map(|c| c.span()).collect()),
+                ("shapes", raw.shapes.iter().map(|s| s.span()).collect()),
+            ];
+            for (table, spans) in planar_only {
+                for span in spans {
+                    self.diags.push(
+                        Diagnostic::new(format!("[[{table}]] are planar, and this model is spatial"), span)
+                            .help(match table {
+                                "shapes" => "animations draw planar models; remove the shape",
+                                _ => "joints and contacts serve eom's Newton–Euler, which is planar; Lagrange's and Kane's methods need none: remove it",
+                            }),
+                    );
+                }
+            }
+            self.check_coordinates_move_in_space(raw);
+            return;
         }
         for j in &raw.joints {
             self.joint(j);

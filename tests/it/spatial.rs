@@ -1,0 +1,170 @@
+//! Spatial models (`models/heavy_top.toml`, `spherical_pendulum.toml`, `rrr_arm.toml`)
+//! against independent results: SymPy's `KanesMethod` (numbers checked in by
+//! `xtask/spatial_reference.py`), the closed-form steady precession of a heavy top, and
+//! each other (Lagrange's textbook route, Kane's method and the working form).
+
+use eom_mech::{Form, compare, kane, lagrange, lagrange_in};
+use eom_models::{heavy_top, rrr_arm, spherical_pendulum};
+
+const SPATIAL: [&str; 3] = ["heavy_top", "rrr_arm", "spherical_pendulum"];
+
+fn reference() -> serde_json::Value {
+    let path = eom_tests::root().join("tests/data/spatial_reference.json");
+    let text = std::fs::read_to_string(&path).expect("tests/data/spatial_reference.json");
+    serde_json::from_str(&text).expect("valid JSON")
+}
+
+fn numbers(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array().expect("an array").iter().map(|x| x.as_f64().expect("a number")).collect()
+}
+
+/// `M` and `F` of a generated model at a state, as vectors.
+type Evaluate = dyn Fn(&[f64], &[f64], &[f64]) -> (Vec<Vec<f64>>, Vec<f64>);
+
+/// eom's generated `M` and `F` equal SymPy's at every state of the reference data, to
+/// 1e-12 relative to the largest entry.
+#[test]
+fn generated_code_matches_sympy_kanes_method() {
+    let data = reference();
+    assert_eq!(data["generated_by"], "xtask/spatial_reference.py");
+    let cases: [(&str, Box<Evaluate>); 3] = [
+        (
+            "heavy_top",
+            Box::new(|q, qd, _| {
+                let m = heavy_top::HeavyTop::<f64>::default();
+                let (q, qd) = (q.try_into().unwrap(), qd.try_into().unwrap());
+                (m.mass_matrix(&q).map(|r| r.to_vec()).to_vec(), m.forcing(&q, &qd, &[]).to_vec())
+            }),
+        ),
+        (
+            "spherical_pendulum",
+            Box::new(|q, qd, _| {
+                let m = spherical_pendulum::SphericalPendulum::<f64>::default();
+                let (q, qd) = (q.try_into().unwrap(), qd.try_into().unwrap());
+                (m.mass_matrix(&q).map(|r| r.to_vec()).to_vec(), m.forcing(&q, &qd, &[]).to_vec())
+            }),
+        ),
+        (
+            "rrr_arm",
+            Box::new(|q, qd, u| {
+                let m = rrr_arm::RrrArm::<f64>::default();
+                let (q, qd, u) =
+                    (q.try_into().unwrap(), qd.try_into().unwrap(), u.try_into().unwrap());
+                (m.mass_matrix(&q).map(|r| r.to_vec()).to_vec(), m.forcing(&q, &qd, &u).to_vec())
+            }),
+        ),
+    ];
+    for (name, eval) in cases {
+        let model = &data["models"][name];
+        let states = model["states"].as_array().expect("states");
+        assert!(states.len() >= 3, "{name}");
+        for (k, s) in states.iter().enumerate() {
+            let (q, qd, u) = (numbers(&s["q"]), numbers(&s["qd"]), numbers(&s["u"]));
+            let (m, f) = eval(&q, &qd, &u);
+            let m_ref: Vec<Vec<f64>> = s["M"].as_array().unwrap().iter().map(numbers).collect();
+            let f_ref = numbers(&s["F"]);
+            let scale = m_ref.iter().flatten().fold(0.0f64, |a, &x| a.max(x.abs()));
+            for (i, (row, row_ref)) in m.iter().zip(&m_ref).enumerate() {
+                for (j, (&x, &y)) in row.iter().zip(row_ref).enumerate() {
+                    assert!(
+                        (x - y).abs() <= 1e-12 * scale,
+                        "{name} state {k} M[{i}][{j}]: {x} vs {y}"
+                    );
+                }
+            }
+            let scale = f_ref.iter().fold(0.0f64, |a, &x| a.max(x.abs()));
+            for (i, (&x, &y)) in f.iter().zip(&f_ref).enumerate() {
+                assert!((x - y).abs() <= 1e-12 * scale, "{name} state {k} F[{i}]: {x} vs {y}");
+            }
+        }
+    }
+}
+
+/// A heavy top precesses steadily at the rate of the closed-form formula
+/// `m g l = ψ̇ (C n − A' ψ̇ cos θ)`, `n = φ̇ + ψ̇ cos θ`, `A' = A + m l²`: its tilt stays, and
+/// so do its rates, through a second of simulation.
+#[test]
+fn heavy_top_precesses_at_the_closed_form_rate() {
+    let top = heavy_top::HeavyTop::<f64>::default();
+    let p = top.params;
+    let a = p.A + p.m * p.l * p.l;
+    let theta: f64 = 0.7;
+    let n: f64 = 150.0; // a fast top: spin about its axis, rad/s
+    // The slow root of A' cos θ ψ̇² − C n ψ̇ + m g l = 0.
+    let (qa, qb, qc) = (a * theta.cos(), -p.C * n, p.m * p.g * p.l);
+    let psi_dot = (-qb - (qb * qb - 4.0 * qa * qc).sqrt()) / (2.0 * qa);
+    let phi_dot = n - psi_dot * theta.cos();
+    let x0 = [0.0, theta, 0.0, psi_dot, 0.0, phi_dot];
+    let acc = top.accelerations(&[0.0, theta, 0.0], &[psi_dot, 0.0, phi_dot], &[]);
+    assert!(acc.iter().all(|a| a.abs() < 1e-9), "accelerations at steady precession: {acc:?}");
+    let sol = eom_sim::Dopri5::new()
+        .with_rtol(1e-11)
+        .with_atol(1e-12)
+        .solve(&top, &eom_sim::ZeroInput, 0.0, 1.0, &x0)
+        .unwrap();
+    let mut worst = 0.0f64;
+    for x in sol.states() {
+        worst = worst.max((x[1] - theta).abs()).max((x[3] - psi_dot).abs());
+    }
+    eprintln!("heavy top: ψ̇ = {psi_dot:.6} rad/s at θ = {theta}, n = {n}; worst drift {worst:.1e}");
+    assert!(worst < 1e-8, "the precession is not steady: drift {worst:e}");
+    // ψ grows at ψ̇: after 1 s it is ψ̇ · 1 s.
+    assert!((sol.final_state()[0] - psi_dot * 1.0).abs() < 1e-8);
+}
+
+/// Lagrange's textbook route (`K`, then its derivatives), Kane's method with `ω × I ω`, and
+/// the working form give the same `M` and `F` on every spatial model: the first two node
+/// for node by canonical form, the third by the exact identity test.
+#[test]
+fn every_method_agrees_on_every_spatial_model() {
+    for name in SPATIAL {
+        let system = eom_model::load_file(&eom_tests::model_path(name)).unwrap();
+        assert!(system.is_spatial(), "{name}");
+        let l = lagrange(&system).unwrap();
+        assert_eq!(l.form, Form::Canonical, "{name}");
+        let k = kane(&system).unwrap();
+        assert_eq!(k.form, Form::Canonical, "{name}");
+        let a = compare(&l, &k);
+        assert!(a.equal, "{name}: {:?}", a.differences);
+        assert_eq!(a.method, eom_sym::Method::Canonical, "{name}");
+        let w = lagrange_in(&system, Some(Form::Working)).unwrap();
+        let a = compare(&l, &w);
+        assert!(a.equal, "{name} (working form): {:?}", a.differences);
+        assert!(matches!(eom_mech::newton(&system), Err(eom_mech::MechError::NotForNewton(_))));
+    }
+}
+
+/// A motor in space is its torque on the rotor's body and the reaction on the stator's: on
+/// the arm, each joint's generalized force is its own motor torque and nothing else.
+#[test]
+fn joint_motors_drive_their_own_joint() {
+    let eq = eom_tests::derive("rrr_arm");
+    let ex = &eq.system.exprs;
+    let q: Vec<String> = eq.generalized_forces.iter().map(|&f| ex.to_text(f)).collect();
+    assert_eq!(q, ["T_1", "T_2", "T_3"]);
+    // Without the reactions, the shoulder motor would also push the waist and the elbow
+    // motor the shoulder: the reaction torques are what make Q diagonal.
+    let mut sys = eom_model::load_file(&eom_tests::model_path("rrr_arm")).unwrap();
+    for l in &mut sys.loads {
+        if let eom_mech::LoadKind::SpatialTorque { reaction, .. } = &mut l.kind {
+            *reaction = None;
+        }
+    }
+    let eq = lagrange(&sys).unwrap();
+    let ex = &eq.system.exprs;
+    let q: Vec<String> = eq.generalized_forces.iter().map(|&f| ex.to_text(f)).collect();
+    assert_eq!(q, ["T_1", "T_2 + T_3", "T_3"]);
+}
+
+/// A spatial model written back as a model file loads to the same equations.
+#[test]
+fn spatial_models_round_trip_through_the_writer() {
+    for name in SPATIAL {
+        let system = eom_model::load_file(&eom_tests::model_path(name)).unwrap();
+        let text = eom_model::to_toml(&system, "");
+        let again = eom_model::load_str(&text, name).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        let (a, b) = (lagrange(&system).unwrap(), lagrange(&again).unwrap());
+        let agreement = compare(&a, &b);
+        assert!(agreement.equal, "{name}: {:?}", agreement.differences);
+    }
+}
