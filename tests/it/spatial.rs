@@ -168,3 +168,55 @@ fn spatial_models_round_trip_through_the_writer() {
         assert!(agreement.equal, "{name}: {:?}", agreement.differences);
     }
 }
+
+/// The spatial chain of `eom model chain --spatial` at 2 two-axis links against SymPy's
+/// `KanesMethod` on the same chain (`xtask/sympy_chain.py N spatial two-axis kane`, its
+/// numbers at this state printed once and copied here), through the working form whose
+/// `M` comes from composite inertias; and that form equal to the canonical one.
+#[test]
+fn spatial_chain_matches_sympy_and_its_canonical_form() {
+    let text = eom_model::spatial_chain_file(2, eom_model::SpatialJoint::TwoAxis);
+    let system = eom_model::load_str(&text, "chain.toml").unwrap();
+    let eq = kane(&system).unwrap();
+    assert_eq!(eq.form, Form::Working);
+    let ex = &eq.system.exprs;
+    let (q, qd) = ([0.1, 0.2, 0.3, 0.4], [0.5, -0.6, 0.7, -0.8]);
+    let value = |s: eom_sym::Symbol| {
+        let i = eq.state.coordinates.iter().position(|&c| c == s);
+        let j = eq.state.speeds.iter().position(|&c| c == s);
+        i.map(|i| q[i]).or(j.map(|j| qd[j])).or_else(|| eq.system.parameter_value(s))
+    };
+    let sympy_m = [
+        [
+            0.570_396_851_758_467_6,
+            0.019_230_283_878_834_58,
+            0.171_628_535_583_989_3,
+            -0.009_205_812_074_762_204,
+        ],
+        [
+            0.019_230_283_878_834_58,
+            0.630_547_502_752_440_4,
+            0.008_727_054_232_900_37,
+            0.194_743_998_344_161_15,
+        ],
+        [0.171_628_535_583_989_3, 0.008_727_054_232_900_37, 0.070_847_759_534_791_64, 0.0],
+        [-0.009_205_812_074_762_204, 0.194_743_998_344_161_15, 0.0, 0.083_333_333_333_333_33],
+    ];
+    let sympy_f = [
+        -1.833_490_448_319_518_5,
+        -2.899_568_363_964_693,
+        -1.017_543_627_043_894,
+        -1.406_745_168_742_657,
+    ];
+    for (i, row) in sympy_m.iter().enumerate() {
+        for (j, &want) in row.iter().enumerate() {
+            let m = ex.eval(eq.mass_matrix[i][j], &value).unwrap();
+            assert!((m - want).abs() < 1e-13, "M[{i}][{j}] = {m}, SymPy {want}");
+        }
+        let f = ex.eval(eq.forcing[i], &value).unwrap();
+        assert!((f - sympy_f[i]).abs() < 1e-12, "F[{i}] = {f}, SymPy {}", sympy_f[i]);
+    }
+    let canonical = lagrange_in(&system, Some(Form::Canonical)).unwrap();
+    let a = compare(&canonical, &eq);
+    assert!(a.equal, "{:?}", a.differences);
+}

@@ -343,12 +343,12 @@ fn free(
 pub(crate) fn working_equations(
     ex: &mut Exprs,
     system: &System,
-    bodies: &[BodyTerms],
-    solids: &[crate::SolidTerms],
-    potentials: &[Id],
+    energies: &crate::skeleton::Energies,
     generalized: &[Id],
     state: &crate::State,
 ) -> (Vec<Vec<Id>>, Vec<Id>) {
+    let (bodies, solids, frames) = (&energies.bodies, &energies.solids, &energies.frames);
+    let potentials = &energies.potential_parts[..];
     let n = state.n_speeds();
     let coordinate_of: HashMap<Symbol, usize> =
         state.coordinates.iter().enumerate().map(|(i, &s)| (s, i)).collect();
@@ -397,14 +397,20 @@ pub(crate) fn working_equations(
     // Spatial bodies: their centres of mass as components along x, y, z; their rotation,
     // with an inertia tensor and the gyroscopic term, apart (below).
     let mut rotations = Vec::new();
+    let mut moving = Vec::with_capacity(system.solids.len());
+    let planar = components.len();
     for (solid, terms) in system.solids.iter().zip(solids) {
+        let first = components.len();
+        let mut axes = Vec::new();
         for (k, axis) in [0, 1, 3].into_iter().enumerate() {
             let velocity = terms.velocity[k];
             if ex.is_zero(velocity) {
                 continue;
             }
+            // ∂v/∂q̇ᵣ = ∂r/∂qᵣ: the position's gradient is the smaller expression (the
+            // velocity is its time derivative, every term of it twice over).
             let partial: Vec<Option<Id>> = ex
-                .gradient(velocity, &state.speeds)
+                .gradient(solid.position[k], &state.coordinates)
                 .into_iter()
                 .map(|d| (!ex.is_zero(d)).then_some(d))
                 .collect();
@@ -413,14 +419,57 @@ pub(crate) fn working_equations(
             let bias = ex.sub(bias, gravity[axis]);
             biases.push(ex.mul2(solid.mass, bias));
             components.push((axis, solid.mass, partial));
+            axes.push(k);
         }
+        // The centre's partial velocities as 3-vectors, for the composite inertias.
+        let partial: Vec<Option<crate::Vec3>> = (0..n)
+            .map(|r| {
+                let mut v = [zero; 3];
+                let mut any = false;
+                for (c, &k) in components[first..].iter().zip(&axes) {
+                    if let Some(d) = c.2[r] {
+                        v[k] = d;
+                        any = true;
+                    }
+                }
+                any.then_some(v)
+            })
+            .collect();
+        let mut turning = None;
         if let Some(w) = terms.angular_velocity {
-            rotations.push(rotation(ex, &solid.inertia, w, &state.speeds, &at_rest));
+            let rot = rotation(ex, &solid.inertia, w, &state.speeds, &at_rest);
+            let frame = solid.frame.as_deref().expect("an angular velocity has a frame");
+            let to_ground = frames.iter().find(|f| f.name == frame).expect("declared").to_ground;
+            turning = Some((to_ground, solid.inertia, rot.partial.clone()));
+            rotations.push(rot);
+        }
+        moving.push(crate::composite::Moving {
+            mass: solid.mass,
+            centre: solid.position,
+            partial,
+            rotation: turning,
+        });
+    }
+    let steps = nest_partials(ex, &mut components[..planar], n);
+    let mut mass_matrix = mass_matrix(ex, &components[..planar], &steps, n);
+    if !system.solids.is_empty() {
+        // The spatial bodies by composite inertias where their speeds move them rigidly,
+        // else summed body by body.
+        let spatial = crate::composite::mass_matrix(ex, &moving, n).unwrap_or_else(|| {
+            let direct = vec![None; n];
+            let mut m = self::mass_matrix(ex, &components[planar..], &direct, n);
+            add_rotations(ex, &rotations, &mut m);
+            m
+        });
+        for r in 0..n {
+            for c in 0..n {
+                let s = spatial[r][c];
+                if !ex.is_zero(s) {
+                    mass_matrix[r][c] = ex.add_grouped(&[mass_matrix[r][c], s]);
+                }
+            }
         }
     }
-    let steps = nest_partials(ex, &mut components, n);
-    let mut mass_matrix = mass_matrix(ex, &components, &steps, n);
-    add_rotations(ex, &rotations, &mut mass_matrix);
     let mut f_terms: Vec<Vec<Id>> = vec![Vec::new(); n];
     for ((_, _, partial), &bias) in components.iter().zip(&biases) {
         for (r, pr) in partial.iter().enumerate() {

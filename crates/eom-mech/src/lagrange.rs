@@ -22,12 +22,17 @@ use crate::{Equations, Form, MechError, System};
 /// `cargo run --release -p eom-bench --example canonical_cost` measures it.
 pub const CANONICAL_MAX_TERMS: u64 = 500;
 
-/// [`CANONICAL_MAX_TERMS`] for a spatial model. The estimate counts the terms of products
-/// of rotation matrices before the harmonic form collapses them (`sin ψ sin θ` and
-/// `cos ψ cos θ` into one `cos(ψ − θ)`): the three-joint arm of `models/` is estimated at
-/// 635 terms, has 77, and takes 5 ms in canonical form. [`CANONICAL_BUDGET`] bounds the
-/// pass where the estimate is far off.
-pub const CANONICAL_MAX_TERMS_SPATIAL: u64 = 4000;
+/// The bound of [`CANONICAL_MAX_TERMS`] for a spatial model, on the terms of `K` and `Π`
+/// multiplied out. A spatial model's working `M` is built from composite inertias in
+/// ground components (rotated inertia tensors), whose estimate says little about the
+/// canonical size, so the energies are measured instead: the models of `models/` have at
+/// most 229 (the three-joint arm, 5 ms in canonical form). A chain of rotations about
+/// different axes has a canonical form exponential in its length (each product of sines
+/// and cosines of `k` angles is a sum of up to `2^(k−1)` harmonics): a spatial chain of two
+/// two-axis links (382) takes 0.1 s by Lagrange and 0.4 s by Kane in canonical form, one of
+/// three links (6422) has 7 million terms in `M` and `F`. Such chains stay in the working
+/// form.
+pub const CANONICAL_MAX_TERMS_SPATIAL: u64 = 300;
 
 /// A bound on the products of terms of the canonical route (see [`eom_sym::Budget`]), in
 /// case the estimate above is far off.
@@ -73,13 +78,17 @@ fn canonical(system: &System, budget: Option<u64>) -> Result<Option<Equations>, 
 }
 
 /// Whether equations in the working form are small enough, multiplied out, to be
-/// derived again in canonical form (at most [`CANONICAL_MAX_TERMS`]).
+/// derived again in canonical form (at most [`CANONICAL_MAX_TERMS`]; for a spatial model
+/// [`CANONICAL_MAX_TERMS_SPATIAL`] terms of the energies).
 pub(crate) fn small(w: &Equations) -> bool {
+    let ex = &w.system.exprs;
+    if w.system.is_spatial() {
+        let energies = [w.kinetic_energy, w.potential_energy];
+        return ex.expanded_size(&energies) <= CANONICAL_MAX_TERMS_SPATIAL;
+    }
     let mut roots: Vec<Id> = w.mass_matrix.iter().flatten().copied().collect();
     roots.extend(&w.forcing);
-    let bound =
-        if w.system.is_spatial() { CANONICAL_MAX_TERMS_SPATIAL } else { CANONICAL_MAX_TERMS };
-    w.system.exprs.expanded_size(&roots) <= bound
+    ex.expanded_size(&roots) <= CANONICAL_MAX_TERMS
 }
 
 /// The working-form route: `M` and `F` from the bodies' velocities as built.
@@ -97,15 +106,8 @@ pub(crate) fn working_with(
     let energies = s.energies(system)?;
     let generalized = s.generalized_forces(&energies.loads);
     let state = s.state.clone();
-    let (mass_matrix, forcing) = crate::inertial::working_equations(
-        s.ex(),
-        system,
-        &energies.bodies,
-        &energies.solids,
-        &energies.potential_parts,
-        &generalized,
-        &state,
-    );
+    let (mass_matrix, forcing) =
+        crate::inertial::working_equations(s.ex(), system, &energies, &generalized, &state);
     s.finish(mass_matrix, forcing, generalized, energies, derivation)
 }
 

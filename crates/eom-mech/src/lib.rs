@@ -51,6 +51,7 @@
 pub mod chain;
 mod check;
 mod compare;
+mod composite;
 mod energy;
 mod equations;
 mod error;

@@ -141,6 +141,49 @@ pub(crate) struct ZeroTest {
 type Degrees = (u64, u64);
 
 impl Exprs {
+    /// Whether `e` is identically zero by the exact randomized test alone, without trying
+    /// its canonical form first ([`Exprs::equivalent`] does): `Some(true)` with an error
+    /// probability below 2⁻⁶⁰, `Some(false)` for certain, `None` where the test declines
+    /// (what the field cannot express, or a degree too high).
+    pub fn zero_by_identity(&mut self, e: Id) -> Option<bool> {
+        self.is_zero_exact(e, 0x0c0f_fee5_7a7e_d00d).ok().map(|t| t.zero)
+    }
+
+    /// Whether every one of `roots` is identically zero, by the exact randomized test at
+    /// shared points: one evaluation of their DAG per draw, however many roots. A `true`
+    /// is wrong with probability below 2⁻⁶⁰ (a nonzero root alone would be caught with that
+    /// chance); `None` where the test declines.
+    pub fn all_zero_by_identity(&mut self, roots: &[Id]) -> Option<bool> {
+        if roots.is_empty() {
+            return Some(true);
+        }
+        let order = self.reachable(roots);
+        let angles = self.angle_denominators(&order).ok()?;
+        let degrees = self.degrees(&order, &angles).ok()?;
+        let degree = roots.iter().map(|r| degrees[r].0).max().unwrap_or(0);
+        let per_draw = (64 - degree.max(1).leading_zeros() as i32) - 61;
+        if per_draw >= -1 {
+            return None;
+        }
+        let draws = (-TARGET_LOG2 + (-per_draw) - 1) / (-per_draw);
+        let mut rng = SplitMix(0x0c0f_fee5_7a7e_d00d ^ 0x1d3a_5c7e_9b2f_4860);
+        let (mut made, mut tries) = (0, 0);
+        while made < draws {
+            tries += 1;
+            if tries > 8 * draws + 16 {
+                return None;
+            }
+            let Some(val) = self.eval_field_all(&order, &angles, &mut rng).ok()? else {
+                continue;
+            };
+            if roots.iter().any(|r| val[r] != Fp(0)) {
+                return Some(false);
+            }
+            made += 1;
+        }
+        Some(true)
+    }
+
     /// Whether `e` is zero, by the randomized test of this module; `Err` when it declines.
     pub(crate) fn is_zero_exact(&mut self, e: Id, seed: u64) -> Result<ZeroTest, Declined> {
         let order = self.reachable(&[e]);
@@ -250,7 +293,16 @@ impl Exprs {
         angles: &[(Id, u64)],
         rng: &mut SplitMix,
     ) -> Result<Option<Fp>, Declined> {
-        // One circle point per angle, for the angle divided by its denominator.
+        Ok(self.eval_field_all(order, angles, rng)?.map(|val| val[&e]))
+    }
+
+    /// Every node of `order` at one random point: `None` where a denominator vanishes.
+    fn eval_field_all(
+        &mut self,
+        order: &[Id],
+        angles: &[(Id, u64)],
+        rng: &mut SplitMix,
+    ) -> Result<Option<HashMap<Id, Fp>>, Declined> {
         let points: Vec<(Id, u64, Cp)> = angles
             .iter()
             .map(|&(a, d)| {
@@ -305,7 +357,7 @@ impl Exprs {
             };
             val.insert(id, v);
         }
-        Ok(Some(val[&e]))
+        Ok(Some(val))
     }
 }
 
