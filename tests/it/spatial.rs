@@ -220,3 +220,40 @@ fn spatial_chain_matches_sympy_and_its_canonical_form() {
     let a = compare(&canonical, &eq);
     assert!(a.equal, "{:?}", a.differences);
 }
+
+/// Longer spatial chains (4 two-axis links, 3 spherical), whose working form takes `M` and
+/// `F` from composite inertias, against SymPy's `KanesMethod` on the same chain (numbers
+/// checked in by `xtask/spatial_chain_reference.py`).
+#[test]
+fn composite_inertias_match_sympy_on_longer_chains() {
+    let path = eom_tests::root().join("tests/data/spatial_chain_reference.json");
+    let data: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    for case in data["cases"].as_array().unwrap() {
+        let joint = eom_model::SpatialJoint::parse(case["joint"].as_str().unwrap()).unwrap();
+        let links = case["links"].as_u64().unwrap() as usize;
+        let text = eom_model::spatial_chain_file(links, joint);
+        let eq = kane(&eom_model::load_str(&text, "chain.toml").unwrap()).unwrap();
+        let ex = &eq.system.exprs;
+        let (q, qd) = (numbers(&case["q"]), numbers(&case["qd"]));
+        let value = |s: eom_sym::Symbol| {
+            let i = eq.state.coordinates.iter().position(|&c| c == s);
+            let j = eq.state.speeds.iter().position(|&c| c == s);
+            i.map(|i| q[i]).or(j.map(|j| qd[j])).or_else(|| eq.system.parameter_value(s))
+        };
+        let m_ref: Vec<Vec<f64>> = case["M"].as_array().unwrap().iter().map(numbers).collect();
+        for (i, row) in m_ref.iter().enumerate() {
+            for (j, &want) in row.iter().enumerate() {
+                let m = ex.eval(eq.mass_matrix[i][j], &value).unwrap();
+                assert!(
+                    (m - want).abs() < 1e-12,
+                    "{joint:?} {links}: M[{i}][{j}] = {m}, SymPy {want}"
+                );
+            }
+        }
+        for (i, &want) in numbers(&case["F"]).iter().enumerate() {
+            let f = ex.eval(eq.forcing[i], &value).unwrap();
+            assert!((f - want).abs() < 1e-11, "{joint:?} {links}: F[{i}] = {f}, SymPy {want}");
+        }
+    }
+}

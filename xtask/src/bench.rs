@@ -32,6 +32,12 @@ pub const SIZES: [usize; 7] = [1, 2, 4, 8, 16, 32, 64];
 /// The conventions of angles measured, by their names on the command line.
 pub const ANGLES: [&str; 2] = ["absolute", "relative"];
 
+/// The joints of a spatial chain (`--spatial --joint`), in the order `both` runs them.
+pub const JOINTS: [&str; 2] = ["two-axis", "spherical"];
+
+/// The spatial chain sizes of `bench-sympy --spatial` without `--sizes`.
+pub const SPATIAL_SIZES: [usize; 5] = [1, 2, 4, 8, 16];
+
 /// Options shared by `bench` and `bench-sympy`.
 #[derive(Debug, Clone)]
 pub struct BenchArgs {
@@ -47,12 +53,20 @@ pub struct BenchArgs {
     pub angles: Vec<&'static str>,
     /// How eom derives: `lagrange` or `kane` (and SymPy, in `bench-sympy`).
     pub method: String,
+    /// The spatial chain (`--spatial`): `base` is then `spatial` and `angles` lists the
+    /// joints (`two-axis`, `spherical`).
+    pub spatial: bool,
 }
 
 impl BenchArgs {
     /// `--angles both` (or no `--angles`).
     pub fn both(&self) -> bool {
         self.angles.len() > 1
+    }
+
+    /// What the conventions are: `angles`, or `joints` of a spatial chain.
+    pub fn convention(&self) -> &'static str {
+        if self.spatial { "joints" } else { "angles" }
     }
 
     /// What `--angles` was, as the command line says it.
@@ -66,6 +80,48 @@ impl BenchArgs {
         let value = |flag: &str| -> Option<&String> {
             args.iter().position(|a| a == flag).and_then(|k| args.get(k + 1))
         };
+        let spatial = args.iter().any(|a| a == "--spatial");
+        if spatial {
+            if value("--base").is_some() || value("--angles").is_some() {
+                bail!(
+                    "--spatial chains hang from a fixed pivot: they take --joint, not --base or --angles"
+                );
+            }
+            let angles = match value("--joint").map(String::as_str) {
+                None | Some("both") => JOINTS.to_vec(),
+                Some("two-axis") => vec![JOINTS[0]],
+                Some("spherical") => vec![JOINTS[1]],
+                Some(other) => {
+                    bail!("--joint is `two-axis`, `spherical` or `both`, not `{other}`")
+                }
+            };
+            let method = value("--method").cloned().unwrap_or_else(|| "kane".into());
+            if method != "kane" {
+                bail!(
+                    "a spatial chain is compared by Kane's method (`--method kane`), not `{method}`"
+                );
+            }
+            // The flags the chains share (sizes, budget, Jacobians), read as a planar chain's.
+            let mut shared: Vec<String> = Vec::new();
+            let mut rest = args.iter();
+            while let Some(a) = rest.next() {
+                match a.as_str() {
+                    "--spatial" => {}
+                    "--joint" => {
+                        rest.next();
+                    }
+                    _ => shared.push(a.clone()),
+                }
+            }
+            let mut parsed = BenchArgs::parse(&shared)?;
+            if value("--sizes").is_none() {
+                parsed.sizes = SPATIAL_SIZES.to_vec();
+            }
+            return Ok(BenchArgs { base: "spatial".into(), angles, method, spatial, ..parsed });
+        }
+        if value("--joint").is_some() {
+            bail!("--joint is for --spatial chains");
+        }
         let base = value("--base").cloned().unwrap_or_else(|| "cart".into());
         if base != "cart" && base != "wheel" {
             bail!("--base is `cart` or `wheel`, not `{base}`");
@@ -101,6 +157,7 @@ impl BenchArgs {
             budget,
             jacobians: args.iter().any(|a| a == "--jacobians"),
             angles,
+            spatial: false,
         })
     }
 }
@@ -126,7 +183,11 @@ pub fn build_bench(root: &Path) -> Result<PathBuf> {
 /// One size in one convention of angles measured by `eom-bench one` in its own process.
 pub fn measure(bin: &Path, links: usize, angles: &str, args: &BenchArgs) -> Result<Value> {
     let mut cmd = Command::new(bin);
-    cmd.args(["one", &links.to_string(), &args.base, "--angles", angles]);
+    if args.spatial {
+        cmd.args(["one", &links.to_string(), "--spatial", "--joint", angles]);
+    } else {
+        cmd.args(["one", &links.to_string(), &args.base, "--angles", angles]);
+    }
     cmd.args(["--budget", &args.budget.to_string(), "--method", &args.method]);
     if args.jacobians {
         cmd.arg("--jacobians");
@@ -273,6 +334,11 @@ fn megabytes(v: &Value) -> String {
 
 /// `cargo xtask bench`.
 pub fn run(root: &Path, args: &[String]) -> Result<()> {
+    if args.iter().any(|a| a == "--spatial") {
+        bail!(
+            "`cargo xtask bench` measures the planar chains; the spatial chain is measured side by side with SymPy by `cargo xtask bench-sympy --spatial`"
+        );
+    }
     let args = BenchArgs::parse(args)?;
     let bin = build_bench(root)?;
     let header = machine();
@@ -512,6 +578,27 @@ mod tests {
         );
         let e = BenchArgs::parse(&args(&["--angles", "joint"])).unwrap_err().to_string();
         assert!(e.contains("`absolute`, `relative` or `both`"), "{e}");
+    }
+
+    #[test]
+    fn spatial_chains_take_joints_and_kane() {
+        let a = BenchArgs::parse(&args(&["--spatial"])).unwrap();
+        assert!(a.spatial);
+        assert_eq!(
+            (a.base.as_str(), a.angles.clone(), a.method.as_str()),
+            ("spatial", JOINTS.to_vec(), "kane")
+        );
+        assert_eq!(a.sizes, SPATIAL_SIZES);
+        let a = BenchArgs::parse(&args(&["--spatial", "--joint", "spherical", "--sizes", "1,3"]))
+            .unwrap();
+        assert_eq!((a.angles.clone(), a.sizes.clone()), (vec!["spherical"], vec![1, 3]));
+        for bad in [
+            &["--spatial", "--base", "cart"][..],
+            &["--spatial", "--method", "lagrange"],
+            &["--joint", "spherical"],
+        ] {
+            assert!(BenchArgs::parse(&args(bad)).is_err(), "{bad:?}");
+        }
     }
 
     #[test]

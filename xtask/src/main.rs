@@ -34,6 +34,9 @@ fn main() -> ExitCode {
             eprintln!(
                 "       cargo xtask bench-sympy [--base cart|wheel] [--angles absolute|relative|both] [--sizes 1,2,4] [--timeout S]"
             );
+            eprintln!(
+                "       cargo xtask bench-sympy --spatial [--joint two-axis|spherical|both] [--sizes 1,2,4] [--timeout S]"
+            );
             eprintln!("       cargo xtask bench-scipy");
             return ExitCode::from(2);
         }

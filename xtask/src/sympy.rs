@@ -13,6 +13,11 @@
 //! `--method kane` derives by Kane's method on both sides: `eom_mech::kane` against
 //! `KanesMethod`, with the speeds the coordinates' rates.
 //!
+//! `--spatial [--joint two-axis|spherical|both]` compares the spatial chain of
+//! `eom model chain --spatial` (rods hanging from a fixed pivot, joined by two-axis or
+//! spherical joints) by Kane's method, eom's against `KanesMethod`; the sizes default to
+//! 1, 2, 4, 8, 16.
+//!
 //! `--angles both` (the default) runs the chain in absolute angles and in relative joint
 //! angles (`q_i`, the absolute angles as the sums `q_1 + … + q_i`, on both sides) at each
 //! size in turn and prints them side by side; a convention whose SymPy run timed out is
@@ -167,7 +172,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     for &n in &bench.sizes {
         let mut row = Vec::new();
         for angles in &bench.angles {
-            eprintln!("n = {n}, {angles} angles: eom…");
+            eprintln!("n = {n}, {angles} {}: eom…", bench.convention());
             row.push(measure(&bin, n, angles, &bench)?);
         }
         let mut outcomes = Vec::new();
@@ -175,7 +180,8 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
             let theirs = match gave_up[c] {
                 Some(_) => Outcome::TimedOut,
                 None => {
-                    eprintln!("n = {n}, {angles} angles: SymPy (limit {} s)…", limit.as_secs_f64());
+                    let (what, limit_s) = (bench.convention(), limit.as_secs_f64());
+                    eprintln!("n = {n}, {angles} {what}: SymPy (limit {limit_s} s)…");
                     sympy(&script, n, &bench.base, angles, &bench.method, limit)?
                 }
             };
@@ -186,10 +192,13 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         }
         rows.push((n, row.into_iter().zip(outcomes).collect()));
     }
+    let command = if bench.spatial {
+        format!("--spatial --joint {}", if bench.both() { "both" } else { bench.angles[0] })
+    } else {
+        format!("--base {} --angles {}", bench.base, bench.angles_name())
+    };
     println!(
-        "`cargo xtask bench-sympy --base {} --angles {} --method {}` — {header}; SymPy {version}, limit {} s per size.\n",
-        bench.base,
-        bench.angles_name(),
+        "`cargo xtask bench-sympy {command} --method {}` — {header}; SymPy {version}, limit {} s per size.\n",
         bench.method,
         limit.as_secs_f64()
     );
@@ -223,8 +232,9 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         }
         return Ok(());
     }
+    let (a, r) = (bench.angles[0], bench.angles[1]);
     println!(
-        "| links | eom: {ours}, absolute | eom: {ours}, relative | SymPy: {theirs}, absolute | SymPy: {theirs}, relative | SymPy / eom, absolute | SymPy / eom, relative |"
+        "| links | eom: {ours}, {a} | eom: {ours}, {r} | SymPy: {theirs}, {a} | SymPy: {theirs}, {r} | SymPy / eom, {a} | SymPy / eom, {r} |"
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|");
     for (n, c) in &table {
@@ -235,7 +245,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     }
     println!();
     println!(
-        "| links | eom: rhs ops after CSE, absolute | eom: rhs ops after CSE, relative | SymPy: count_ops after cse(), absolute | SymPy: count_ops after cse(), relative | eom / SymPy, absolute | eom / SymPy, relative |"
+        "| links | eom: rhs ops after CSE, {a} | eom: rhs ops after CSE, {r} | SymPy: count_ops after cse(), {a} | SymPy: count_ops after cse(), {r} | eom / SymPy, {a} | eom / SymPy, {r} |"
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|");
     for (n, c) in &table {

@@ -63,6 +63,11 @@ pub use scene::Scene;
 /// Why a scene or an animation could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AnimError {
+    /// The model is spatial: the animations draw planar models.
+    #[error(
+        "`{0}` is a spatial model, and eom's animations draw planar ones; simulate it with `eom simulate` (its columns and `--column` give any coordinate or point)"
+    )]
+    Spatial(String),
     /// An explicit shape names a body the system does not have.
     #[error("a shape names the body `{0}`, which the model does not have")]
     UnknownBody(String),

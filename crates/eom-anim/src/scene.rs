@@ -49,6 +49,9 @@ impl Scene {
     ///
     /// Fails when an explicit part names no body of the system.
     pub fn new(system: &System, explicit: &[Part]) -> Result<Scene, AnimError> {
+        if system.is_spatial() {
+            return Err(AnimError::Spatial(system.name.clone()));
+        }
         for p in explicit {
             if let Some(b) = &p.body
                 && !system.bodies.iter().any(|x| &x.name == b)

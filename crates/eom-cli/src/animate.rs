@@ -108,10 +108,11 @@ impl Animation {
     pub fn frames(&self, models: &[&Path]) -> Result<Vec<Frames>, Failure> {
         let mut panels = Vec::new();
         for &path in models {
-            let run = simulate_model(path, &self.settings)?;
+            // The scene first: a model that cannot be drawn is not simulated.
             let system = crate::load_model(path)?;
             let scene = Scene::of(&system)
                 .map_err(|e| Failure::Model(format!("{}: {e}", path.display())))?;
+            let run = simulate_model(path, &self.settings)?;
             let values: Vec<f64> = run.parameters.iter().map(|p| p.1).collect();
             let frames = scene
                 .frames(&values, &run.solution)

@@ -25,7 +25,7 @@ mod sym;
 #[command(
     name = "eom",
     version,
-    about = "Equations of motion of planar mechanical systems, derived symbolically"
+    about = "Equations of motion of planar and spatial mechanical systems, derived symbolically"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -54,7 +54,7 @@ pub fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Derive the equations of motion of a model file (Lagrange, Newton–Euler, or both).
+    /// Derive the equations of motion of a model file (Lagrange, Newton–Euler, Kane, or all).
     Derive(derive::DeriveArgs),
     /// Generate the Rust dynamics module of a model file.
     Codegen(codegen::CodegenArgs),

@@ -220,3 +220,71 @@ fn derive_by_kane_and_by_every_method() {
     assert!(text.contains("# Newton–Euler does not apply: "), "{text}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `eom model chain --spatial` writes a model file that derives; `--joint` belongs to
+/// `--spatial`, and a spatial chain takes no `--base`.
+#[test]
+fn model_chain_spatial_writes_a_spatial_model() {
+    let dir = std::env::temp_dir().join(format!("eom-chain3d-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("chain3d.toml");
+    let path_s = path.to_str().unwrap();
+    let o =
+        eom(&["model", "chain", "--spatial", "--links", "2", "--joint", "spherical", "-o", path_s]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = eom(&["derive", path_s, "--method", "kane"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("M[a_1][a_1]") && text.contains("F[c_2]"), "{text}");
+    let o = eom(&["model", "chain", "--links", "2", "--joint", "spherical"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = eom(&["model", "chain", "--spatial", "--links", "2", "--base", "wheel"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+/// A spatial model simulates and linearizes like a planar one; an animation of it is
+/// refused with what to do instead, before anything is simulated.
+#[test]
+fn spatial_models_simulate_and_refuse_animation() {
+    let o = eom(&[
+        "simulate",
+        "models/heavy_top.toml",
+        "--initial",
+        "theta=0.7",
+        "--initial",
+        "phi_dot=150",
+        "--t-end",
+        "0.2",
+        "--samples",
+        "3",
+        "--column",
+        "E=K + Pi",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    let rows: Vec<Vec<f64>> =
+        text.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    // No input, no damping: the energy column stays.
+    let e0 = rows[0].last().copied().unwrap();
+    assert!(rows.iter().all(|r| (r.last().unwrap() - e0).abs() < 1e-6 * e0.abs()), "{text}");
+    let o = eom(&["linearize", "models/rrr_arm.toml", "--at", "q_2=0.3"]);
+    assert_eq!(o.status.code(), Some(1), "not an equilibrium: {}", stderr(&o));
+    let o = eom(&[
+        "lqr",
+        "models/rrr_arm.toml",
+        "--at",
+        "q_2=1.5707963267948966",
+        "--q",
+        "1,1,1,1,1,1",
+        "--r",
+        "1,1,1",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let dir = std::env::temp_dir().join(format!("eom-top-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("top.svg");
+    let o = eom(&["animate", "models/heavy_top.toml", "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("spatial model"), "{}", stderr(&o));
+    assert!(!out.exists());
+}

@@ -24,35 +24,51 @@ use eom_sym::{Exprs, Id};
 
 use crate::space::{Mat3, Vec3, cross, dot, mat_mul, mat_vec, transpose};
 
-/// A spatial body as the composite needs it: mass, centre of mass and its partial
-/// velocities `∂c/∂u` (ground), rotation to the ground, inertia tensor (body frame) and
-/// partial angular velocities (body frame) where it has a frame.
+/// A spatial body as the composite needs it: mass, centre of mass, its partial velocities
+/// `∂c/∂u` (ground) and its bias `m (ċ̇|_{u̇=0} − g)`; its rotation where it has a frame.
 pub(crate) struct Moving {
     pub(crate) mass: Id,
     pub(crate) centre: Vec3,
     pub(crate) partial: Vec<Option<Vec3>>,
-    pub(crate) rotation: Option<(Mat3, Mat3, Vec<Option<Vec3>>)>,
+    pub(crate) linear_bias: Vec3,
+    pub(crate) rotation: Option<Turning>,
+}
+
+/// A body's rotation: to the ground, its inertia tensor, its partial angular velocities
+/// and Euler's bias `I ω̇|_{u̇=0} + ω × I ω` (body frame).
+pub(crate) struct Turning {
+    pub(crate) to_ground: Mat3,
+    pub(crate) inertia: Mat3,
+    pub(crate) partial: Vec<Option<Vec3>>,
+    pub(crate) bias: Vec3,
 }
 
 /// The first and second moments of a set of bodies about the origin: `m`, `h = Σ m c`,
-/// and `A = Σ (R I Rᵀ + m [c]×[c]×ᵀ)` (symmetric).
+/// and `A = Σ (R I Rᵀ + m [c]×[c]×ᵀ)` (symmetric); and their bias force at the origin,
+/// `f = Σ m (a − g)` and its moment `n = Σ (R (I α + ω × I ω) + c × m (a − g))` at
+/// `u̇ = 0`.
 #[derive(Clone, Copy)]
 struct Composite {
     mass: Id,
     moment: Vec3,
     inertia: Mat3,
+    force: Vec3,
+    torque: Vec3,
 }
 
-/// `M` of the spatial bodies by composite inertias, or `None` where a speed's bodies do
-/// not share one twist.
-pub(crate) fn mass_matrix(ex: &mut Exprs, bodies: &[Moving], n: usize) -> Option<Vec<Vec<Id>>> {
+/// `M` and each row's terms of `F` of the spatial bodies.
+pub(crate) type Part = (Vec<Vec<Id>>, Vec<Vec<Id>>);
+
+/// `M` and `F` of the spatial bodies by composite inertias (`F_r = −S_rᵀ [n; f]` of the
+/// bodies `u_r` moves), or `None` where a speed's bodies do not share one twist.
+pub(crate) fn equations(ex: &mut Exprs, bodies: &[Moving], n: usize) -> Option<Part> {
     let zero = ex.zero();
     let moves: Vec<Vec<usize>> = (0..n)
         .map(|r| {
             (0..bodies.len())
                 .filter(|&b| {
                     bodies[b].partial[r].is_some()
-                        || bodies[b].rotation.as_ref().is_some_and(|(_, _, g)| g[r].is_some())
+                        || bodies[b].rotation.as_ref().is_some_and(|t| t.partial[r].is_some())
                 })
                 .collect()
         })
@@ -66,9 +82,9 @@ pub(crate) fn mass_matrix(ex: &mut Exprs, bodies: &[Moving], n: usize) -> Option
             continue;
         }
         let first = moves[r].iter().copied().find(|&b| bodies[b].rotation.is_some())?;
-        let (rot, _, g) = bodies[first].rotation.as_ref().expect("a frame");
-        let local = g[r].unwrap_or([zero; 3]);
-        let axis = mat_vec(ex, rot, &local);
+        let turning = bodies[first].rotation.as_ref().expect("a frame");
+        let local = turning.partial[r].unwrap_or([zero; 3]);
+        let axis = mat_vec(ex, &turning.to_ground, &local);
         let linear = bodies[first].partial[r].unwrap_or([zero; 3]);
         let swept = cross(ex, &axis, &bodies[first].centre);
         let origin: Vec3 = [0, 1, 2].map(|k| ex.sub(linear[k], swept[k]));
@@ -81,9 +97,9 @@ pub(crate) fn mass_matrix(ex: &mut Exprs, bodies: &[Moving], n: usize) -> Option
                     let want = ex.add2(origin[k], swept[k]);
                     differences.push(ex.sub(v[k], want));
                 }
-                if let Some((rot, _, g)) = &body.rotation {
-                    let w = g[r].unwrap_or([zero; 3]);
-                    let w = mat_vec(ex, rot, &w);
+                if let Some(t) = &body.rotation {
+                    let w = t.partial[r].unwrap_or([zero; 3]);
+                    let w = mat_vec(ex, &t.to_ground, &w);
                     for k in 0..3 {
                         differences.push(ex.sub(w[k], axis[k]));
                     }
@@ -164,7 +180,18 @@ pub(crate) fn mass_matrix(ex: &mut Exprs, bodies: &[Moving], n: usize) -> Option
             m[s][r] = value;
         }
     }
-    Some(m)
+    // F_r = −(ŝ_r·n + v_r·f) of the bodies u_r moves.
+    let forcing = (0..n)
+        .map(|r| {
+            let Some((axis, origin)) = twists[r] else { return Vec::new() };
+            let c = composite[&moves[r]];
+            let x = dot(ex, &axis, &c.torque);
+            let y = dot(ex, &origin, &c.force);
+            let t = ex.add2(x, y);
+            vec![ex.neg(t)]
+        })
+        .collect();
+    Some((m, forcing))
 }
 
 /// `I S` for a twist `S = [ŝ; v]`: the angular part `A ŝ + h × v`, the linear
@@ -196,18 +223,22 @@ fn moments(ex: &mut Exprs, b: &Moving) -> Composite {
             inertia[i][j] = ex.mul2(b.mass, e);
         }
     }
-    if let Some((rot, tensor, _)) = &b.rotation {
+    // c × m (a − g), plus R (I α + ω × I ω) where the body turns.
+    let mut torque = cross(ex, &c, &b.linear_bias);
+    if let Some(t) = &b.rotation {
         // R I Rᵀ
-        let ri = mat_mul(ex, rot, tensor);
-        let rt = transpose(rot);
+        let ri = mat_mul(ex, &t.to_ground, &t.inertia);
+        let rt = transpose(&t.to_ground);
         let rir = mat_mul(ex, &ri, &rt);
         for i in 0..3 {
             for j in 0..3 {
                 inertia[i][j] = ex.add2(inertia[i][j], rir[i][j]);
             }
         }
+        let euler = mat_vec(ex, &t.to_ground, &t.bias);
+        torque = [0, 1, 2].map(|k| ex.add2(torque[k], euler[k]));
     }
-    Composite { mass: b.mass, moment, inertia }
+    Composite { mass: b.mass, moment, inertia, force: b.linear_bias, torque }
 }
 
 /// The composite of two sets, kept grouped (the smaller set's sums shared).
@@ -216,5 +247,7 @@ fn add(ex: &mut Exprs, a: &Composite, b: &Composite) -> Composite {
     let moment = [0, 1, 2].map(|k| ex.add_grouped(&[a.moment[k], b.moment[k]]));
     let inertia =
         [0, 1, 2].map(|i| [0, 1, 2].map(|j| ex.add_grouped(&[a.inertia[i][j], b.inertia[i][j]])));
-    Composite { mass, moment, inertia }
+    let force = [0, 1, 2].map(|k| ex.add_grouped(&[a.force[k], b.force[k]]));
+    let torque = [0, 1, 2].map(|k| ex.add_grouped(&[a.torque[k], b.torque[k]]));
+    Composite { mass, moment, inertia, force, torque }
 }

@@ -394,22 +394,26 @@ pub(crate) fn working_equations(
             components.push((axis, weight, partial));
         }
     }
-    // Spatial bodies: their centres of mass as components along x, y, z; their rotation,
-    // with an inertia tensor and the gyroscopic term, apart (below).
+    // Spatial bodies: their centres of mass as components along x, y, z, their rotations
+    // with an inertia tensor and Euler's gyroscopic term; their part of M and F by
+    // composite inertias or summed body by body, whichever is smaller (below).
     let mut rotations = Vec::new();
     let mut moving = Vec::with_capacity(system.solids.len());
-    let planar = components.len();
+    let mut solid_components: Vec<(usize, Id, Vec<Option<Id>>)> = Vec::new();
+    let mut solid_biases: Vec<Id> = Vec::new();
     for (solid, terms) in system.solids.iter().zip(solids) {
-        let first = components.len();
-        let mut axes = Vec::new();
+        let mut partial: Vec<Option<crate::Vec3>> = vec![None; n];
+        let mut linear_bias = [zero; 3];
         for (k, axis) in [0, 1, 3].into_iter().enumerate() {
             let velocity = terms.velocity[k];
+            let weighted_gravity = ex.mul2(solid.mass, gravity[axis]);
+            linear_bias[k] = ex.neg(weighted_gravity);
             if ex.is_zero(velocity) {
                 continue;
             }
             // ∂v/∂q̇ᵣ = ∂r/∂qᵣ: the position's gradient is the smaller expression (the
             // velocity is its time derivative, every term of it twice over).
-            let partial: Vec<Option<Id>> = ex
+            let gradient: Vec<Option<Id>> = ex
                 .gradient(solid.position[k], &state.coordinates)
                 .into_iter()
                 .map(|d| (!ex.is_zero(d)).then_some(d))
@@ -417,58 +421,81 @@ pub(crate) fn working_equations(
             let acceleration = ex.dt(velocity);
             let bias = ex.subs(acceleration, &at_rest);
             let bias = ex.sub(bias, gravity[axis]);
-            biases.push(ex.mul2(solid.mass, bias));
-            components.push((axis, solid.mass, partial));
-            axes.push(k);
-        }
-        // The centre's partial velocities as 3-vectors, for the composite inertias.
-        let partial: Vec<Option<crate::Vec3>> = (0..n)
-            .map(|r| {
-                let mut v = [zero; 3];
-                let mut any = false;
-                for (c, &k) in components[first..].iter().zip(&axes) {
-                    if let Some(d) = c.2[r] {
-                        v[k] = d;
-                        any = true;
-                    }
+            let bias = ex.mul2(solid.mass, bias);
+            linear_bias[k] = bias;
+            for (r, d) in gradient.iter().enumerate() {
+                if let Some(d) = *d {
+                    partial[r].get_or_insert([zero; 3])[k] = d;
                 }
-                any.then_some(v)
-            })
-            .collect();
+            }
+            solid_biases.push(bias);
+            solid_components.push((axis, solid.mass, gradient));
+        }
         let mut turning = None;
         if let Some(w) = terms.angular_velocity {
             let rot = rotation(ex, &solid.inertia, w, &state.speeds, &at_rest);
             let frame = solid.frame.as_deref().expect("an angular velocity has a frame");
             let to_ground = frames.iter().find(|f| f.name == frame).expect("declared").to_ground;
-            turning = Some((to_ground, solid.inertia, rot.partial.clone()));
+            turning = Some(crate::composite::Turning {
+                to_ground,
+                inertia: solid.inertia,
+                partial: rot.partial.clone(),
+                bias: rot.bias,
+            });
             rotations.push(rot);
         }
         moving.push(crate::composite::Moving {
             mass: solid.mass,
             centre: solid.position,
             partial,
+            linear_bias,
             rotation: turning,
         });
     }
-    let steps = nest_partials(ex, &mut components[..planar], n);
-    let mut mass_matrix = mass_matrix(ex, &components[..planar], &steps, n);
+    let steps = nest_partials(ex, &mut components, n);
+    let mut mass_matrix = mass_matrix(ex, &components, &steps, n);
+    let mut spatial_forcing: Vec<Vec<Id>> = vec![Vec::new(); n];
     if !system.solids.is_empty() {
-        // The spatial bodies by composite inertias where their speeds move them rigidly,
-        // else summed body by body.
-        let spatial = crate::composite::mass_matrix(ex, &moving, n).unwrap_or_else(|| {
-            let direct = vec![None; n];
-            let mut m = self::mass_matrix(ex, &components[planar..], &direct, n);
+        let direct = {
+            let none = vec![None; n];
+            let mut m = self::mass_matrix(ex, &solid_components, &none, n);
             add_rotations(ex, &rotations, &mut m);
-            m
-        });
-        for r in 0..n {
-            for c in 0..n {
-                let s = spatial[r][c];
+            let mut f: Vec<Vec<Id>> = vec![Vec::new(); n];
+            for ((_, _, partial), &bias) in solid_components.iter().zip(&solid_biases) {
+                for (r, pr) in partial.iter().enumerate() {
+                    if let Some(pr) = *pr {
+                        let t = ex.mul2(bias, pr);
+                        f[r].push(ex.neg(t));
+                    }
+                }
+            }
+            for rot in &rotations {
+                for (r, g) in rot.partial.iter().enumerate() {
+                    if let Some(g) = g {
+                        let t = crate::space::dot(ex, g, &rot.bias);
+                        f[r].push(ex.neg(t));
+                    }
+                }
+            }
+            (m, f)
+        };
+        let size = |ex: &Exprs, (m, f): &(Vec<Vec<Id>>, Vec<Vec<Id>>)| {
+            let mut roots: Vec<Id> = m.iter().flatten().copied().collect();
+            roots.extend(f.iter().flatten());
+            ex.dag_size(&roots)
+        };
+        let chosen = match crate::composite::equations(ex, &moving, n) {
+            Some(c) if size(ex, &c) < size(ex, &direct) => c,
+            _ => direct,
+        };
+        for (row, spatial) in mass_matrix.iter_mut().zip(&chosen.0) {
+            for (entry, &s) in row.iter_mut().zip(spatial) {
                 if !ex.is_zero(s) {
-                    mass_matrix[r][c] = ex.add_grouped(&[mass_matrix[r][c], s]);
+                    *entry = ex.add_grouped(&[*entry, s]);
                 }
             }
         }
+        spatial_forcing = chosen.1;
     }
     let mut f_terms: Vec<Vec<Id>> = vec![Vec::new(); n];
     for ((_, _, partial), &bias) in components.iter().zip(&biases) {
@@ -479,13 +506,8 @@ pub(crate) fn working_equations(
             }
         }
     }
-    for rot in &rotations {
-        for (r, g) in rot.partial.iter().enumerate() {
-            if let Some(g) = g {
-                let t = crate::space::dot(ex, g, &rot.bias);
-                f_terms[r].push(ex.neg(t));
-            }
-        }
+    for (r, terms) in spatial_forcing.into_iter().enumerate() {
+        f_terms[r].extend(terms);
     }
     for &part in potentials {
         for s in ex.free_symbols(part) {
