@@ -234,6 +234,19 @@ fn simulate_gives_the_plot_and_the_animation_and_bounds_the_time() {
     assert!(e["error"].as_str().unwrap().starts_with("parameters: the model has no `m`"), "{e}");
 }
 
+/// A spatial model derives by every method that applies and simulates into the plot; the
+/// animation pane says that animations draw planar models.
+#[test]
+fn a_spatial_model_derives_and_simulates() {
+    let s = serve(&[]);
+    let r = json!({"name": "rrr_arm.toml", "text": model("rrr_arm.toml"), "inputs": {"T_2": 1.0}, "t_end": 0.5});
+    let a = post(s.port, "/api/simulate", &r, "a").json();
+    assert_eq!(a["ok"], true, "{a}");
+    assert!(a["plot"].as_str().unwrap().contains("q_2"));
+    assert!(a["animation"].as_str().unwrap().contains("animations draw planar models"));
+    assert!(a["final"]["q_2"].as_f64().unwrap().is_finite(), "{}", a["final"]);
+}
+
 #[test]
 fn the_animation_draws_a_models_own_shapes() {
     let s = serve(&[]);

@@ -181,6 +181,9 @@ fn values(request: &Value, key: &str, known: &[String]) -> Result<Vec<(String, f
     Ok(out)
 }
 
+/// What the animation pane shows for a spatial model.
+const NOT_DRAWN: &str = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"640\" height=\"80\" viewBox=\"0 0 640 80\"><text x=\"16\" y=\"44\" font-family=\"sans-serif\" font-size=\"15\">A spatial model: the plot shows its motion; animations draw planar models.</text></svg>";
+
 fn simulate(request: &Value) -> Value {
     match try_simulate(request) {
         Ok(v) | Err(v) => v,
@@ -206,8 +209,12 @@ fn try_simulate(request: &Value) -> Result<Value, Value> {
         panels.push(frames);
     }
     let options = eom_anim::svg::Options { width: 640, ..Default::default() };
-    let animation =
-        eom_anim::svg::animated(&panels, &options).map_err(|e| failure(e.to_string()))?;
+    let animation = match panels.into_iter().collect::<Option<Vec<_>>>() {
+        Some(panels) => {
+            eom_anim::svg::animated(&panels, &options).map_err(|e| failure(e.to_string()))?
+        }
+        None => NOT_DRAWN.to_string(),
+    };
     let main = &runs[0];
     let title = format!("{} ({})", main.name, main.inputs.describe());
     let refs: Vec<&Run> = runs.iter().collect();
@@ -230,7 +237,7 @@ fn simulate_one(
     values: &Value,
     strict: bool,
     t_end: f64,
-) -> Result<(Run, eom_anim::Frames), Value> {
+) -> Result<(Run, Option<eom_anim::Frames>), Value> {
     let system = load(model)?;
     let eq = eom_mech::lagrange(&system).map_err(|e| failure(e.to_string()))?;
     let mut tape = TapeModel::new(&eq).map_err(|e| failure(e.to_string()))?;
@@ -276,8 +283,13 @@ fn simulate_one(
         .with_sample_times(times)
         .solve(&tape, &inputs, 0.0, t_end, &x0)
         .map_err(|e| failure(format!("the simulation failed: {e}")))?;
-    let scene = eom_anim::Scene::of(&system).map_err(|e| failure(e.to_string()))?;
-    let frames = scene.frames(&numbers, &solution).map_err(|e| failure(e.to_string()))?;
+    // A spatial model is simulated and plotted; the animations draw planar models.
+    let frames = if system.is_spatial() {
+        None
+    } else {
+        let scene = eom_anim::Scene::of(&system).map_err(|e| failure(e.to_string()))?;
+        Some(scene.frames(&numbers, &solution).map_err(|e| failure(e.to_string()))?)
+    };
     let run = Run {
         name: sys.name.clone(),
         coordinates: sys.coordinates.iter().map(|c| (c.name.clone(), c.unit.clone())).collect(),
