@@ -99,12 +99,28 @@ pub fn roots(sys: &eom_mech::System) -> Vec<Id> {
         r.extend(b.position);
         r.extend(b.angle);
     }
+    for b in &sys.solids {
+        r.push(b.mass);
+        r.extend(b.position);
+        r.extend(b.inertia.iter().flatten());
+    }
+    for f in &sys.frames {
+        match &f.orientation {
+            eom_mech::Orientation::Rotations(steps) => r.extend(steps.iter().map(|s| s.1)),
+            eom_mech::Orientation::Matrix(m) => r.extend(m.iter().flatten()),
+        }
+    }
     for l in &sys.loads {
         match &l.kind {
             LoadKind::Force { force, point, .. } => {
                 r.extend(force);
                 r.extend(point);
             }
+            LoadKind::SpatialForce { force, point, .. } => {
+                r.extend(force);
+                r.extend(point);
+            }
+            LoadKind::SpatialTorque { torque, .. } => r.extend(torque),
             LoadKind::Torque { torque, .. } => r.push(*torque),
             LoadKind::Couple { torque, radius, .. } => r.extend([*torque, *radius]),
             LoadKind::Spring { stiffness, extension } => r.extend([*stiffness, *extension]),

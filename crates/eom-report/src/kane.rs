@@ -24,6 +24,10 @@ pub(crate) fn kane_blocks(d: &mut Document, eq: &Equations) {
     let terms = eq.kane_terms().filter(|t| !t.active.is_empty());
     let Some(terms) = terms else {
         d.heading("Kane's equations");
+        if sys.is_spatial() {
+            d.para("$F_r + F_r^* = 0$ with $F_r = \\sum_k \\boldsymbol{F}_k \\cdot \\frac{\\partial \\boldsymbol{v}_k}{\\partial u_r} + \\sum_j \\boldsymbol{\\tau}_j \\cdot \\frac{\\partial \\boldsymbol{\\omega}_j}{\\partial u_r}$ and $F_r^* = -\\sum_b \\left(m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial u_r} + \\left(I_b \\boldsymbol{\\alpha}_b + \\boldsymbol{\\omega}_b \\times I_b \\boldsymbol{\\omega}_b\\right) \\cdot \\frac{\\partial \\boldsymbol{\\omega}_b}{\\partial u_r}\\right)$. These equations are too large for the canonical form, so their terms are not written out one by one: $M$ and $F$ are built from the partial velocities as they are, summed by composite inertias where a speed moves its bodies rigidly (the working form).".to_string());
+            return;
+        }
         d.para("$F_r + F_r^* = 0$ with $F_r = \\sum_k \\boldsymbol{F}_k \\cdot \\frac{\\partial \\boldsymbol{v}_k}{\\partial u_r} + \\sum_j \\tau_j \\frac{\\partial \\omega_j}{\\partial u_r}$ and $F_r^* = -\\sum_b \\left(m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial u_r} + \\Theta_b\\, \\dot\\omega_b \\frac{\\partial \\omega_b}{\\partial u_r}\\right)$. These equations are too large for the canonical form, so their terms are not written out one by one: $M$ and $F$ are built from the partial velocities as they are (the working form).".to_string());
         return;
     };

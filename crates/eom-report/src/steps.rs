@@ -89,7 +89,9 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     }
 
     d.heading("Lagrange's equations");
-    if eq.form == eom_mech::Form::Working {
+    if eq.form == eom_mech::Form::Working && sys.is_spatial() {
+        d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9). These equations are too large for the canonical form, so their terms are not written out one by one: $M$ and $F$ follow from the bodies' partial velocities and partial angular velocities, $\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} = \\sum_b m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial \\dot q_i} + \\left(I_b \\boldsymbol{\\alpha}_b + \\boldsymbol{\\omega}_b \\times I_b \\boldsymbol{\\omega}_b\\right) \\cdot \\frac{\\partial \\boldsymbol{\\omega}_b}{\\partial \\dot q_i}$ (Kane's equations with $u = \\dot q$), summed by composite inertias where a speed moves its bodies rigidly, kept as they are built (the working form).".to_string());
+    } else if eq.form == eom_mech::Form::Working {
         d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9). These equations are too large for the canonical form, so their terms are not written out one by one: $M$ and $F$ follow from the bodies' velocities and accelerations, $\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} = \\sum_b m_b\\, \\ddot{\\boldsymbol{r}}_b \\cdot \\frac{\\partial \\dot{\\boldsymbol{r}}_b}{\\partial \\dot q_i} + \\Theta_b\\, \\ddot\\theta_b \\frac{\\partial \\dot\\theta_b}{\\partial \\dot q_i}$, kept as they are built (the working form).".to_string());
     } else {
         d.para("$\\frac{d}{dt} \\frac{\\partial K}{\\partial \\dot q_i} - \\frac{\\partial K}{\\partial q_i} + \\frac{\\partial \\Pi}{\\partial q_i} = Q_i$ (eq. 9), term by term:".to_string());
