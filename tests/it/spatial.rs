@@ -257,3 +257,42 @@ fn composite_inertias_match_sympy_on_longer_chains() {
         }
     }
 }
+
+/// The spherical pendulum with its frame written as a direction-cosine matrix (the product
+/// `C_z(ψ) C_x(θ)` by hand), its bob's inertia as a whole tensor, and a push along the rod's
+/// frame: the same equations as by the rotations, and the push's generalized forces by
+/// virtual work.
+#[test]
+fn a_matrix_frame_a_tensor_and_a_force_in_a_frame() {
+    let base = std::fs::read_to_string(eom_tests::model_path("spherical_pendulum")).unwrap();
+    let by_matrix = base.replace(
+        "rotations = [[\"z\", \"psi\"], [\"x\", \"theta\"]]",
+        "matrix = [[\"cos(psi)\", \"-sin(psi)*cos(theta)\", \"sin(psi)*sin(theta)\"], \
+         [\"sin(psi)\", \"cos(psi)*cos(theta)\", \"-cos(psi)*sin(theta)\"], \
+         [\"0\", \"sin(theta)\", \"cos(theta)\"]]",
+    );
+    assert_ne!(by_matrix, base);
+    let with_tensor = |text: &str| {
+        text.replace(
+            "[[bodies]]\nname = \"bob\"\nmass = \"m\"\nat = \"bob\"",
+            "[[bodies]]\nname = \"bob\"\nmass = \"m\"\nat = \"bob\"\nframe = \"A\"\n\
+             tensor = [[\"m*l^2/50\", \"0\", \"0\"], [\"0\", \"m*l^2/50\", \"0\"], [\"0\", \"0\", \"m*l^2/50\"]]",
+        )
+    };
+    let push = "\n[[loads]]\ntype = \"force\"\nname = \"push\"\nforce = [\"0\", \"F\", \"0\"]\nframe = \"A\"\nat = \"bob\"\n";
+    let inputs = "\n[[inputs]]\nname = \"F\"\nunit = \"N\"\n";
+    let a = format!("{}{inputs}{push}", with_tensor(&base));
+    let b = format!("{}{inputs}{push}", with_tensor(&by_matrix));
+    let (sa, sb) =
+        (eom_model::load_str(&a, "a.toml").unwrap(), eom_model::load_str(&b, "b.toml").unwrap());
+    let (la, lb) = (lagrange(&sa).unwrap(), lagrange(&sb).unwrap());
+    let agreement = compare(&la, &lb);
+    assert!(agreement.equal, "{:?}", agreement.differences);
+    let ka = kane(&sb).unwrap();
+    assert!(compare(&la, &ka).equal);
+    // The push is along the frame's y, which the swing θ turns the bob along: Q_θ = F l,
+    // Q_ψ = 0 (y_A is horizontal and the azimuth moves the bob along x_A).
+    let ex = &la.system.exprs;
+    let q: Vec<String> = la.generalized_forces.iter().map(|&f| ex.to_text(f)).collect();
+    assert_eq!(q, ["0", "F*l"]);
+}
