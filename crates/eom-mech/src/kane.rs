@@ -71,9 +71,18 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
                 .into(),
         ));
     }
-    let working = crate::lagrange::working_with(system, Derivation::Kane(Box::default()))?;
-    if !crate::lagrange::small(&working) {
-        return Ok(working);
+    // Small enough for the canonical form? A spatial model says so by its energies alone;
+    // a planar one by its working equations, which are the result when it is not.
+    let working = || crate::lagrange::working_with(system, Derivation::Kane(Box::default()));
+    match crate::lagrange::small_spatial(system)? {
+        Some(true) => {}
+        Some(false) => return working(),
+        None => {
+            let w = working()?;
+            if !crate::lagrange::small(&w) {
+                return Ok(w);
+            }
+        }
     }
     let mut s = Skeleton::new(system, Form::Canonical)?;
     let energies = s.energies(system)?;

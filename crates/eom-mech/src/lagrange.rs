@@ -52,13 +52,20 @@ pub fn lagrange_in(system: &System, form: Option<Form>) -> Result<Equations, Mec
     match form {
         Some(Form::Working) => working(system),
         Some(Form::Canonical) => Ok(canonical(system, None)?.expect("no bound to go past")),
-        None => {
-            let w = working(system)?;
-            if !small(&w) {
-                return Ok(w);
+        None => match small_spatial(system)? {
+            Some(false) => working(system),
+            Some(true) => match canonical(system, Some(CANONICAL_BUDGET))? {
+                Some(c) => Ok(c),
+                None => working(system),
+            },
+            None => {
+                let w = working(system)?;
+                if !small(&w) {
+                    return Ok(w);
+                }
+                Ok(canonical(system, Some(CANONICAL_BUDGET))?.unwrap_or(w))
             }
-            Ok(canonical(system, Some(CANONICAL_BUDGET))?.unwrap_or(w))
-        }
+        },
     }
 }
 
@@ -89,6 +96,20 @@ pub(crate) fn small(w: &Equations) -> bool {
     let mut roots: Vec<Id> = w.mass_matrix.iter().flatten().copied().collect();
     roots.extend(&w.forcing);
     ex.expanded_size(&roots) <= CANONICAL_MAX_TERMS
+}
+
+/// For a spatial model, whether it is small enough for the canonical form, from its
+/// energies in the working form alone (at most [`CANONICAL_MAX_TERMS_SPATIAL`] terms), so
+/// that a small model is not first derived in the working form; `None` for a planar
+/// model, whose bound is on its working `M` and `F` ([`small`]).
+pub(crate) fn small_spatial(system: &System) -> Result<Option<bool>, MechError> {
+    if !system.is_spatial() {
+        return Ok(None);
+    }
+    let mut s = Skeleton::new(system, Form::Working)?;
+    let e = s.energies(system)?;
+    let size = s.ex().expanded_size(&[e.kinetic, e.potential]);
+    Ok(Some(size <= CANONICAL_MAX_TERMS_SPATIAL))
 }
 
 /// The working-form route: `M` and `F` from the bodies' velocities as built.
