@@ -190,16 +190,8 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         }
         let mut star = Vec::new();
         for ((body, k), &mass) in system.bodies.iter().zip(&bodies).zip(&masses) {
-            for ((&pv, &g), &a) in k.partial_velocities[r].iter().zip(&gravity).zip(&k.acceleration)
-            {
-                if ex.is_zero(pv) {
-                    continue;
-                }
-                if !ex.is_zero(g) {
-                    f.push(ex.canonical_product(&[mass, g, pv]));
-                }
-                star.push(ex.canonical_product(&[mass, a, pv]));
-            }
+            let centre = (mass, &k.partial_velocities[r][..], &k.acceleration[..]);
+            translation(ex, centre, &gravity, &mut f, &mut star);
             if let (Some(pw), Some(alpha), Some(inertia)) =
                 (&k.partial_angular_velocities, k.angular_acceleration, body.inertia)
                 && !ex.is_zero(pw[r])
@@ -209,16 +201,8 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
             }
         }
         for (k, &mass) in solids.iter().zip(&solid_masses) {
-            for ((&pv, &g), &a) in k.partial_velocities[r].iter().zip(&gravity).zip(&k.acceleration)
-            {
-                if ex.is_zero(pv) {
-                    continue;
-                }
-                if !ex.is_zero(g) {
-                    f.push(ex.canonical_product(&[mass, g, pv]));
-                }
-                star.push(ex.canonical_product(&[mass, a, pv]));
-            }
+            let centre = (mass, &k.partial_velocities[r][..], &k.acceleration[..]);
+            translation(ex, centre, &gravity, &mut f, &mut star);
             if let (Some(pw), Some(torque)) = (&k.partial_angular_velocities, k.inertia_torque) {
                 for (&p, &t) in pw[r].iter().zip(&torque) {
                     if !ex.is_zero(p) && !ex.is_zero(t) {
@@ -245,6 +229,26 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
     }
     let terms = KaneTerms { bodies, solids, active, inertia };
     s.finish(mass_matrix, forcing, generalized, energies, Derivation::Kane(Box::new(terms)))
+}
+
+/// A centre of mass's part of `F_r` (gravity, `m g·∂v/∂u_r`) and of `−F_r*`
+/// (`m a·∂v/∂u_r`), for one speed: `(m, ∂v/∂u_r, a)` component by component.
+fn translation(
+    ex: &mut eom_sym::Exprs,
+    (mass, partial, acceleration): (Id, &[Id], &[Id]),
+    gravity: &[Id],
+    active: &mut Vec<Id>,
+    star: &mut Vec<Id>,
+) {
+    for ((&pv, &g), &a) in partial.iter().zip(gravity).zip(acceleration) {
+        if ex.is_zero(pv) {
+            continue;
+        }
+        if !ex.is_zero(g) {
+            active.push(ex.canonical_product(&[mass, g, pv]));
+        }
+        star.push(ex.canonical_product(&[mass, a, pv]));
+    }
 }
 
 #[cfg(test)]

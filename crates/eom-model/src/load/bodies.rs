@@ -14,16 +14,7 @@ use crate::units::Dim;
 impl Loader<'_> {
     pub(super) fn body(&mut self, b: &Spanned<RawBody>) {
         let (span, b) = (b.span(), b.get_ref());
-        let name = b.name.get_ref().clone();
-        if let Some(first) = self.bodies.get(&name) {
-            let (line, _) = line_col(self.src, first.start);
-            self.diags.push(
-                Diagnostic::new(format!("duplicate body `{name}`"), b.name.span())
-                    .help(format!("a body `{name}` is already declared at line {line}")),
-            );
-            return;
-        }
-        self.bodies.insert(name.clone(), b.name.span());
+        let Some(name) = self.new_body(b) else { return };
         let spatial_keys = [
             ("frame", b.frame.as_ref().map(|t| t.span())),
             ("at", b.at.as_ref().map(|t| t.span())),
@@ -119,6 +110,21 @@ impl Loader<'_> {
             angle: angle.map(|p| p.0),
             description: text(&b.description),
         });
+    }
+
+    /// Records the name of body `b`, or reports it as a duplicate (`None`).
+    pub(super) fn new_body(&mut self, b: &RawBody) -> Option<String> {
+        let name = b.name.get_ref().clone();
+        if let Some(first) = self.bodies.get(&name) {
+            let (line, _) = line_col(self.src, first.start);
+            self.diags.push(
+                Diagnostic::new(format!("duplicate body `{name}`"), b.name.span())
+                    .help(format!("a body `{name}` is already declared at line {line}")),
+            );
+            return None;
+        }
+        self.bodies.insert(name.clone(), b.name.span());
+        Some(name)
     }
 
     /// The body that `t` names, which must be declared; an unknown name is reported, with the

@@ -387,16 +387,7 @@ impl Loader<'_> {
     /// A body of a spatial model.
     pub(super) fn solid(&mut self, b: &Spanned<RawBody>) {
         let (span, b) = (b.span(), b.get_ref());
-        let name = b.name.get_ref().clone();
-        if let Some(first) = self.bodies.get(&name) {
-            let (line, _) = line_col(self.src, first.start);
-            self.diags.push(
-                Diagnostic::new(format!("duplicate body `{name}`"), b.name.span())
-                    .help(format!("a body `{name}` is already declared at line {line}")),
-            );
-            return;
-        }
-        self.bodies.insert(name.clone(), b.name.span());
+        let Some(name) = self.new_body(b) else { return };
         for (given, key, instead) in [
             (
                 b.inertia.as_ref().map(|t| t.span()),
