@@ -175,20 +175,9 @@ pub fn measure_by(
     let (load, sys) = time(budget, 100, || {
         eom_model::load_str(&text, "chain.toml").map_err(|e| anyhow::anyhow!("{e}"))
     })?;
-    let derive = |sys: &eom_mech::System| match method {
-        eom_mech::Method::Kane => eom_mech::kane(sys),
-        eom_mech::Method::Newton => eom_mech::newton(sys),
-        eom_mech::Method::Lagrange => eom_mech::lagrange(sys),
-    };
-    let (derive_timing, eq) = time(budget, 100, || Ok(derive(&sys)?))
+    let (derive_timing, eq) = time(budget, 100, || derive_by(&sys, method))
         .with_context(|| format!("deriving the {links}-link chain in {} angles", angles.name()))?;
-    let (codegen, (source, stats)) =
-        time(budget, 100, || Ok(eom_codegen::generate_with_stats(&eq, &options(false))?))?;
-    let codegen_jac = if jacobians {
-        Some(time(budget, 100, || Ok(eom_codegen::generate(&eq, &options(true))?))?.0)
-    } else {
-        None
-    };
+    let (codegen, (source, stats), codegen_jac) = generate_timed(&eq, budget, jacobians)?;
     let ex = &eq.system.exprs;
     let n = eq.dof();
     let mut mf: Vec<eom_sym::Id> = Vec::new();
@@ -226,6 +215,37 @@ pub fn measure_by(
         compiled_rhs_ns,
         peak_kib: None,
     })
+}
+
+/// `system` derived by `method`.
+pub fn derive_by(system: &eom_mech::System, method: eom_mech::Method) -> Result<Equations> {
+    Ok(match method {
+        eom_mech::Method::Kane => eom_mech::kane(system)?,
+        eom_mech::Method::Newton => eom_mech::newton(system)?,
+        eom_mech::Method::Lagrange => eom_mech::lagrange(system)?,
+    })
+}
+
+/// Code generation timed within `budget`: without the Jacobians (and the module and its
+/// statistics), and with them where `jacobians` asks.
+pub fn generate_timed(
+    eq: &Equations,
+    budget: Duration,
+    jacobians: bool,
+) -> Result<(Timing, (String, eom_codegen::Stats), Option<Timing>)> {
+    let (codegen, out) =
+        time(budget, 100, || Ok(eom_codegen::generate_with_stats(eq, &options(false))?))?;
+    let with = if jacobians {
+        Some(time(budget, 100, || Ok(eom_codegen::generate(eq, &options(true))?))?.0)
+    } else {
+        None
+    };
+    Ok((codegen, out, with))
+}
+
+/// The operations of a generated `rhs` as JSON.
+pub fn ops_json(o: &Ops) -> serde_json::Value {
+    serde_json::json!({"adds": o.adds, "muls": o.muls, "divs": o.divs, "calls": o.calls, "total": o.total()})
 }
 
 /// The state at which `rhs` is timed: every link tilted a little, all moving.
@@ -292,7 +312,7 @@ pub fn to_json(m: &Measurement) -> serde_json::Value {
         },
         "codegen": t(&m.codegen),
         "codegen_jacobians": m.codegen_jac.as_ref().map(t),
-        "rhs_ops": {"adds": o.adds, "muls": o.muls, "divs": o.divs, "calls": o.calls, "total": o.total()},
+        "rhs_ops": ops_json(&o),
         "lines": m.lines,
         "mf_nodes": m.mf_nodes,
         "mf_terms": m.mf_terms,

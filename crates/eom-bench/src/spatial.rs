@@ -7,7 +7,7 @@ use anyhow::Result;
 use eom_model::SpatialJoint;
 use eom_sim::Dynamics;
 
-use crate::{Timing, options, time, time_calls};
+use crate::{Timing, derive_by, generate_timed, ops_json, time, time_calls};
 
 /// Loads, derives (Kane's method, or Lagrange's) and generates the `links`-link spatial
 /// chain, each stage timed within `budget`, as one JSON object with the keys of
@@ -23,19 +23,8 @@ pub fn measure(
     let (load, sys) = time(budget, 100, || {
         eom_model::load_str(&text, "chain.toml").map_err(|e| anyhow::anyhow!("{e}"))
     })?;
-    let (derive, eq) = time(budget, 100, || {
-        Ok(match method {
-            eom_mech::Method::Lagrange => eom_mech::lagrange(&sys)?,
-            _ => eom_mech::kane(&sys)?,
-        })
-    })?;
-    let (codegen, (source, stats)) =
-        time(budget, 100, || Ok(eom_codegen::generate_with_stats(&eq, &options(false))?))?;
-    let codegen_jac = if jacobians {
-        Some(time(budget, 100, || Ok(eom_codegen::generate(&eq, &options(true))?))?.0)
-    } else {
-        None
-    };
+    let (derive, eq) = time(budget, 100, || derive_by(&sys, method))?;
+    let (codegen, (source, stats), codegen_jac) = generate_timed(&eq, budget, jacobians)?;
     let tape = eom_tape::TapeModel::new(&eq)?;
     let x: Vec<f64> = (0..tape.n_states()).map(|k| 0.05 + 0.01 * k as f64).collect();
     let mut dx = vec![0.0; tape.n_states()];
@@ -44,7 +33,6 @@ pub fn measure(
         std::hint::black_box(&dx);
     });
     let t = |t: &Timing| serde_json::json!({"wall": t.wall, "cpu": t.cpu});
-    let o = stats.rhs_ops;
     Ok(serde_json::json!({
         "links": links,
         "base": "spatial",
@@ -60,7 +48,7 @@ pub fn measure(
         },
         "codegen": t(&codegen),
         "codegen_jacobians": codegen_jac.as_ref().map(t),
-        "rhs_ops": {"adds": o.adds, "muls": o.muls, "divs": o.divs, "calls": o.calls, "total": o.total()},
+        "rhs_ops": ops_json(&stats.rhs_ops),
         "lines": source.lines().count(),
         "tape_rhs_ns": tape_rhs_ns,
         "compiled_rhs_ns": null,

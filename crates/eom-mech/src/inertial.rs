@@ -387,10 +387,7 @@ pub(crate) fn working_equations(
                 .into_iter()
                 .map(|d| (!ex.is_zero(d)).then_some(d))
                 .collect();
-            let acceleration = ex.dt(velocity);
-            let bias = ex.subs(acceleration, &at_rest);
-            let bias = ex.sub(bias, gravity[axis]);
-            biases.push(ex.mul2(weight, bias));
+            biases.push(bias(ex, weight, velocity, gravity[axis], &at_rest));
             components.push((axis, weight, partial));
         }
     }
@@ -418,10 +415,7 @@ pub(crate) fn working_equations(
                 .into_iter()
                 .map(|d| (!ex.is_zero(d)).then_some(d))
                 .collect();
-            let acceleration = ex.dt(velocity);
-            let bias = ex.subs(acceleration, &at_rest);
-            let bias = ex.sub(bias, gravity[axis]);
-            let bias = ex.mul2(solid.mass, bias);
+            let bias = bias(ex, solid.mass, velocity, gravity[axis], &at_rest);
             linear_bias[k] = bias;
             for (r, d) in gradient.iter().enumerate() {
                 if let Some(d) = *d {
@@ -524,6 +518,15 @@ pub(crate) fn working_equations(
         })
         .collect();
     (mass_matrix, forcing)
+}
+
+/// A velocity component's bias `w (v̇|_{u̇=0} − g)`, its weight `w` times its acceleration
+/// at rest rates minus gravity along it.
+fn bias(ex: &mut Exprs, weight: Id, velocity: Id, gravity: Id, at_rest: &HashMap<Id, Id>) -> Id {
+    let acceleration = ex.dt(velocity);
+    let at_rest = ex.subs(acceleration, at_rest);
+    let b = ex.sub(at_rest, gravity);
+    ex.mul2(weight, b)
 }
 
 /// Axes of the velocity components: x, y, a planar rotation, z.

@@ -71,18 +71,10 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
                 .into(),
         ));
     }
-    // Small enough for the canonical form? A spatial model says so by its energies alone;
-    // a planar one by its working equations, which are the result when it is not.
-    let working = || crate::lagrange::working_with(system, Derivation::Kane(Box::default()));
-    match crate::lagrange::small_spatial(system)? {
-        Some(true) => {}
-        Some(false) => return working(),
-        None => {
-            let w = working()?;
-            if !crate::lagrange::small(&w) {
-                return Ok(w);
-            }
-        }
+    if let crate::lagrange::Route::Working(w) =
+        crate::lagrange::route(system, || Derivation::Kane(Box::default()))?
+    {
+        return Ok(w);
     }
     let mut s = Skeleton::new(system, Form::Canonical)?;
     let energies = s.energies(system)?;

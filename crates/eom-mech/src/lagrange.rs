@@ -52,20 +52,50 @@ pub fn lagrange_in(system: &System, form: Option<Form>) -> Result<Equations, Mec
     match form {
         Some(Form::Working) => working(system),
         Some(Form::Canonical) => Ok(canonical(system, None)?.expect("no bound to go past")),
-        None => match small_spatial(system)? {
-            Some(false) => working(system),
-            Some(true) => match canonical(system, Some(CANONICAL_BUDGET))? {
+        None => match route(system, || Derivation::Lagrange(Vec::new()))? {
+            Route::Working(w) => Ok(w),
+            Route::Canonical(w) => match canonical(system, Some(CANONICAL_BUDGET))? {
                 Some(c) => Ok(c),
-                None => working(system),
+                None => w.map_or_else(|| working(system), Ok),
             },
-            None => {
-                let w = working(system)?;
-                if !small(&w) {
-                    return Ok(w);
-                }
-                Ok(canonical(system, Some(CANONICAL_BUDGET))?.unwrap_or(w))
-            }
         },
+    }
+}
+
+/// Which form a derivation ends in ([`route`]).
+pub(crate) enum Route {
+    /// Too large for the canonical form: these working equations are the result.
+    Working(Equations),
+    /// Small enough: derive again in canonical form; the working equations, where they
+    /// were built to decide, are the result should the canonical pass go past its bound.
+    Canonical(Option<Equations>),
+}
+
+/// Whether `system` is small enough for the canonical form. A planar model says so by its
+/// working `M` and `F` multiplied out (at most [`CANONICAL_MAX_TERMS`]); a spatial one by
+/// its working energies alone (at most [`CANONICAL_MAX_TERMS_SPATIAL`]), so that a small
+/// spatial model is not first derived in the working form, and a large one's energies are
+/// not computed twice. `derivation` records the working equations.
+pub(crate) fn route(
+    system: &System,
+    derivation: impl Fn() -> Derivation,
+) -> Result<Route, MechError> {
+    let mut s = Skeleton::new(system, Form::Working)?;
+    let energies = s.energies(system)?;
+    if system.is_spatial() {
+        let size = s.ex().expanded_size(&[energies.kinetic, energies.potential]);
+        if size <= CANONICAL_MAX_TERMS_SPATIAL {
+            return Ok(Route::Canonical(None));
+        }
+        return Ok(Route::Working(working_from(s, system, energies, derivation())?));
+    }
+    let w = working_from(s, system, energies, derivation())?;
+    let mut roots: Vec<Id> = w.mass_matrix.iter().flatten().copied().collect();
+    roots.extend(&w.forcing);
+    if w.system.exprs.expanded_size(&roots) <= CANONICAL_MAX_TERMS {
+        Ok(Route::Canonical(Some(w)))
+    } else {
+        Ok(Route::Working(w))
     }
 }
 
@@ -84,34 +114,6 @@ fn canonical(system: &System, budget: Option<u64>) -> Result<Option<Equations>, 
     s.finish(mass_matrix, forcing, generalized, energies, Derivation::Lagrange(lagrange)).map(Some)
 }
 
-/// Whether equations in the working form are small enough, multiplied out, to be
-/// derived again in canonical form (at most [`CANONICAL_MAX_TERMS`]; for a spatial model
-/// [`CANONICAL_MAX_TERMS_SPATIAL`] terms of the energies).
-pub(crate) fn small(w: &Equations) -> bool {
-    let ex = &w.system.exprs;
-    if w.system.is_spatial() {
-        let energies = [w.kinetic_energy, w.potential_energy];
-        return ex.expanded_size(&energies) <= CANONICAL_MAX_TERMS_SPATIAL;
-    }
-    let mut roots: Vec<Id> = w.mass_matrix.iter().flatten().copied().collect();
-    roots.extend(&w.forcing);
-    ex.expanded_size(&roots) <= CANONICAL_MAX_TERMS
-}
-
-/// For a spatial model, whether it is small enough for the canonical form, from its
-/// energies in the working form alone (at most [`CANONICAL_MAX_TERMS_SPATIAL`] terms), so
-/// that a small model is not first derived in the working form; `None` for a planar
-/// model, whose bound is on its working `M` and `F` ([`small`]).
-pub(crate) fn small_spatial(system: &System) -> Result<Option<bool>, MechError> {
-    if !system.is_spatial() {
-        return Ok(None);
-    }
-    let mut s = Skeleton::new(system, Form::Working)?;
-    let e = s.energies(system)?;
-    let size = s.ex().expanded_size(&[e.kinetic, e.potential]);
-    Ok(Some(size <= CANONICAL_MAX_TERMS_SPATIAL))
-}
-
 /// The working-form route: `M` and `F` from the bodies' velocities as built.
 fn working(system: &System) -> Result<Equations, MechError> {
     working_with(system, Derivation::Lagrange(Vec::new()))
@@ -125,6 +127,16 @@ pub(crate) fn working_with(
 ) -> Result<Equations, MechError> {
     let mut s = Skeleton::new(system, Form::Working)?;
     let energies = s.energies(system)?;
+    working_from(s, system, energies, derivation)
+}
+
+/// The working-form route from the energies and virtual work already computed in `s`.
+fn working_from(
+    mut s: Skeleton,
+    system: &System,
+    energies: crate::skeleton::Energies,
+    derivation: Derivation,
+) -> Result<Equations, MechError> {
     let generalized = s.generalized_forces(&energies.loads);
     let state = s.state.clone();
     let (mass_matrix, forcing) =

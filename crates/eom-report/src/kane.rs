@@ -35,30 +35,20 @@ pub(crate) fn kane_blocks(d: &mut Document, eq: &Equations) {
     d.heading("Partial velocities");
     d.para("The velocity of each centre of mass and each angular velocity are linear in the speeds; their coefficients are the partial velocities $\\partial \\dot{\\boldsymbol{r}}_b / \\partial u_r$ and partial angular velocities $\\partial \\omega_b / \\partial u_r$ (those that are zero are left out):".to_string());
     let mut lines = Vec::new();
+    let (r_dot, omega) = ("\\dot{\\boldsymbol{r}}", "\\omega");
     for b in &terms.bodies {
-        for (r, pv) in b.partial_velocities.iter().enumerate() {
-            if pv.iter().all(|&e| ex.is_zero(e)) {
-                continue;
-            }
-            lines.push(format!(
-                "\\frac{{\\partial \\dot{{\\boldsymbol{{r}}}}{}}}{{\\partial {}}} &= {}",
-                sub(&b.name),
-                u[r],
-                vector(ex, pv)
-            ));
-        }
-        for (r, &pw) in b.partial_angular_velocities.iter().flatten().enumerate() {
-            if !ex.is_zero(pw) {
-                lines.push(format!(
-                    "\\frac{{\\partial \\omega{}}}{{\\partial {}}} &= {}",
-                    sub(&b.name),
-                    u[r],
-                    tex(ex, pw)
-                ));
-            }
+        partial_lines(ex, &mut lines, r_dot, &b.name, &u, &b.partial_velocities);
+        if let Some(pw) = &b.partial_angular_velocities {
+            let scalars: Vec<[eom_sym::Id; 1]> = pw.iter().map(|&w| [w]).collect();
+            partial_lines(ex, &mut lines, omega, &b.name, &u, &scalars);
         }
     }
-    lines.extend(crate::space::kane_partials(ex, &terms.solids, &u));
+    for b in &terms.solids {
+        partial_lines(ex, &mut lines, r_dot, &b.name, &u, &b.partial_velocities);
+        if let Some(pw) = &b.partial_angular_velocities {
+            partial_lines(ex, &mut lines, "\\boldsymbol{\\omega}", &b.name, &u, pw);
+        }
+    }
     d.math(lines);
 
     d.heading("Accelerations");
@@ -98,6 +88,30 @@ pub(crate) fn kane_blocks(d: &mut Document, eq: &Equations) {
     d.heading("Kane's equations");
     d.para("$F_r + F_r^* = 0$ for every speed (subscripts name the coordinate whose rate the speed is), that is, row by row:".to_string());
     d.math((0..eq.dof()).map(|i| row_equation(eq, i)).collect());
+}
+
+/// One aligned line `∂x_body/∂u_r = …` per speed whose partial is not zero: a vector, or a
+/// scalar where the partial has one entry.
+fn partial_lines<P: AsRef<[eom_sym::Id]>>(
+    ex: &eom_sym::Exprs,
+    lines: &mut Vec<String>,
+    of: &str,
+    body: &str,
+    u: &[String],
+    partials: &[P],
+) {
+    for (r, p) in partials.iter().enumerate() {
+        let p = p.as_ref();
+        if p.iter().all(|&e| ex.is_zero(e)) {
+            continue;
+        }
+        let value = if p.len() == 1 { tex(ex, p[0]) } else { vector(ex, p) };
+        lines.push(format!(
+            "\\frac{{\\partial {of}{}}}{{\\partial {}}} &= {value}",
+            sub(body),
+            u[r]
+        ));
+    }
 }
 
 /// Every derivation that applies in one document: Lagrange's step by step, then the steps

@@ -123,41 +123,6 @@ pub(crate) fn load_lines(ex: &Exprs, l: &LoadTerms, q: &[String], qd: &[String])
     lines
 }
 
-/// Kane's partial velocities and partial angular velocities of the spatial bodies (the
-/// zero ones left out).
-pub(crate) fn kane_partials(
-    ex: &Exprs,
-    solids: &[eom_mech::KaneSolid],
-    u: &[String],
-) -> Vec<String> {
-    let mut lines = Vec::new();
-    for b in solids {
-        for (r, pv) in b.partial_velocities.iter().enumerate() {
-            if pv.iter().all(|&e| ex.is_zero(e)) {
-                continue;
-            }
-            lines.push(format!(
-                "\\frac{{\\partial \\dot{{\\boldsymbol{{r}}}}{}}}{{\\partial {}}} &= {}",
-                sub(&b.name),
-                u[r],
-                vector(ex, pv)
-            ));
-        }
-        for (r, pw) in b.partial_angular_velocities.iter().flatten().enumerate() {
-            if pw.iter().all(|&e| ex.is_zero(e)) {
-                continue;
-            }
-            lines.push(format!(
-                "\\frac{{\\partial \\boldsymbol{{\\omega}}{}}}{{\\partial {}}} &= {}",
-                sub(&b.name),
-                u[r],
-                vector(ex, pw)
-            ));
-        }
-    }
-    lines
-}
-
 /// Kane's accelerations of the spatial bodies, with Euler's inertia torque.
 pub(crate) fn kane_accelerations(ex: &Exprs, solids: &[eom_mech::KaneSolid]) -> Vec<String> {
     let mut lines = Vec::new();

@@ -141,14 +141,6 @@ pub(crate) struct ZeroTest {
 type Degrees = (u64, u64);
 
 impl Exprs {
-    /// Whether `e` is identically zero by the exact randomized test alone, without trying
-    /// its canonical form first ([`Exprs::equivalent`] does): `Some(true)` with an error
-    /// probability below 2⁻⁶⁰, `Some(false)` for certain, `None` where the test declines
-    /// (what the field cannot express, or a degree too high).
-    pub fn zero_by_identity(&mut self, e: Id) -> Option<bool> {
-        self.is_zero_exact(e, 0x0c0f_fee5_7a7e_d00d).ok().map(|t| t.zero)
-    }
-
     /// Whether every one of `roots` is identically zero, by the exact randomized test at
     /// shared points: one evaluation of their DAG per draw, however many roots. A `true`
     /// is wrong with probability below 2⁻⁶⁰ (a nonzero root alone would be caught with that

@@ -122,34 +122,23 @@ impl Loader<'_> {
     /// `None` also for a body whose own table has errors (reported).
     fn load_body(&mut self, t: &Text, turning: Option<LoadType>) -> Option<String> {
         let name = self.body_named(t)?;
-        if self.spatial {
+        // What turns a body: an angle in a planar model, a frame in a spatial one.
+        let (turns, what, give) = if self.spatial {
             let body = self.sys.solids.iter().find(|b| b.name == name)?;
-            if let Some(kind) = turning
-                && body.frame.is_none()
-            {
-                self.diags.push(
-                    Diagnostic::new(
-                        format!("body `{name}` has no frame, so a `{}` cannot turn it", kind.name()),
-                        t.span(),
-                    )
-                    .help("give the body a `frame` (and its `moments`), or push it with a `force` load"),
-                );
-                return None;
-            }
-            return Some(name);
-        }
-        let body = self.sys.bodies.iter().find(|b| b.name == name)?;
+            (body.frame.is_some(), "frame", "a `frame` (and its `moments`)")
+        } else {
+            let body = self.sys.bodies.iter().find(|b| b.name == name)?;
+            (body.angle.is_some(), "angle", "an `angle` (and an `inertia`)")
+        };
         if let Some(kind) = turning
-            && body.angle.is_none()
+            && !turns
         {
             self.diags.push(
                 Diagnostic::new(
-                    format!("body `{name}` has no angle, so a `{}` cannot turn it", kind.name()),
+                    format!("body `{name}` has no {what}, so a `{}` cannot turn it", kind.name()),
                     t.span(),
                 )
-                .help(
-                    "give the body an `angle` (and an `inertia`), or push it with a `force` load",
-                ),
+                .help(format!("give the body {give}, or push it with a `force` load")),
             );
             return None;
         }
