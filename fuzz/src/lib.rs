@@ -110,6 +110,12 @@ pub fn roots(sys: &eom_mech::System) -> Vec<Id> {
             eom_mech::Orientation::Matrix(m) => r.extend(m.iter().flatten()),
         }
     }
+    for j in &sys.joints {
+        r.extend(j.point);
+    }
+    for j in &sys.spatial_joints {
+        r.extend(j.point);
+    }
     for l in &sys.loads {
         match &l.kind {
             LoadKind::Force { force, point, .. } => {

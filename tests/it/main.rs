@@ -9,4 +9,5 @@ mod models;
 mod newton;
 mod paper;
 mod spatial;
+mod spatial_newton;
 mod step_response;

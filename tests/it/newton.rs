@@ -365,20 +365,14 @@ fn a_missing_contact_is_counted() {
 #[test]
 fn json_reactions_parse_back() {
     insta::glob!("../../models", "*.toml", |path| {
-        let system = eom_model::load_file(path).unwrap();
-        if system.is_spatial() {
-            // Newton–Euler's free bodies are planar: a spatial model is refused, saying so.
-            let e = eom_mech::newton(&system).unwrap_err();
-            assert!(matches!(e, eom_mech::MechError::NotForNewton(_)), "{e}");
-            return;
-        }
         let eq = newton_path(path);
         let json = eom_report::json(&eq);
         assert_eq!(json["method"], "newton");
         let mut ex = eq.system.exprs.clone();
         for r in eq.reactions() {
             let text = json["reactions"][&r.name].as_str().expect("an expression string");
-            assert_eq!(ex.parse(text).unwrap(), r.value.unwrap(), "{}: {text}", r.name);
+            let value = r.value.unwrap_or(r.in_accelerations);
+            assert_eq!(ex.parse(text).unwrap(), value, "{}: {text}", r.name);
         }
         for f in &eq.newton_terms().unwrap().friction {
             let text = json["friction"][&f.contact].as_str().expect("an expression string");
@@ -392,7 +386,7 @@ fn json_reactions_parse_back() {
 fn newton_markdown_of_every_model_with_joints() {
     insta::glob!("../../models", "*.toml", |path| {
         let system = eom_model::load_file(path).unwrap_or_else(|e| panic!("{e}"));
-        if system.joints.is_empty() {
+        if system.joints.is_empty() && system.spatial_joints.is_empty() {
             return;
         }
         insta::assert_snapshot!(eom_report::markdown(&newton_path(path)));

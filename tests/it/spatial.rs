@@ -1,7 +1,8 @@
 //! Spatial models (`models/heavy_top.toml`, `spherical_pendulum.toml`, `rrr_arm.toml`)
 //! against independent results: SymPy's `KanesMethod` (numbers checked in by
 //! `xtask/spatial_reference.py`), the closed-form steady precession of a heavy top, and
-//! each other (Lagrange's textbook route, Kane's method and the working form).
+//! each other (Lagrange's textbook route, Kane's method, Newton–Euler and the working
+//! form).
 
 use eom_mech::{Form, compare, kane, lagrange, lagrange_in};
 use eom_models::{heavy_top, rrr_arm, spherical_pendulum};
@@ -112,9 +113,10 @@ fn heavy_top_precesses_at_the_closed_form_rate() {
     assert!((sol.final_state()[0] - psi_dot * 1.0).abs() < 1e-8);
 }
 
-/// Lagrange's textbook route (`K`, then its derivatives), Kane's method with `ω × I ω`, and
-/// the working form give the same `M` and `F` on every spatial model: the first two node
-/// for node by canonical form, the third by the exact identity test.
+/// Lagrange's textbook route (`K`, then its derivatives), Kane's method with `ω × I ω`,
+/// Newton–Euler's free bodies and the working form give the same `M` and `F` on every
+/// spatial model: the first three node for node by canonical form, the fourth by the
+/// exact identity test.
 #[test]
 fn every_method_agrees_on_every_spatial_model() {
     for name in SPATIAL {
@@ -130,7 +132,10 @@ fn every_method_agrees_on_every_spatial_model() {
         let w = lagrange_in(&system, Some(Form::Working)).unwrap();
         let a = compare(&l, &w);
         assert!(a.equal, "{name} (working form): {:?}", a.differences);
-        assert!(matches!(eom_mech::newton(&system), Err(eom_mech::MechError::NotForNewton(_))));
+        let n = eom_mech::newton(&system).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let a = compare(&l, &n);
+        assert!(a.equal, "{name} (Newton–Euler): {:?}", a.differences);
+        assert_eq!(a.method, eom_sym::Method::Canonical, "{name}");
     }
 }
 
@@ -166,6 +171,13 @@ fn spatial_models_round_trip_through_the_writer() {
         let (a, b) = (lagrange(&system).unwrap(), lagrange(&again).unwrap());
         let agreement = compare(&a, &b);
         assert!(agreement.equal, "{name}: {:?}", agreement.differences);
+        // The joints too: the same reactions, by name, from the file written back.
+        let (a, b) = (eom_mech::newton(&system).unwrap(), eom_mech::newton(&again).unwrap());
+        let names = |eq: &eom_mech::Equations| -> Vec<String> {
+            eq.reactions().iter().map(|r| r.name.clone()).collect()
+        };
+        assert_eq!(names(&a), names(&b), "{name}");
+        assert!(compare(&a, &b).equal, "{name} (Newton–Euler)");
     }
 }
 

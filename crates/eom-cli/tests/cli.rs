@@ -179,6 +179,45 @@ fn reactions_along_a_trajectory_show_the_friction_rolling_needs() {
     assert!((first[9] - first[7].abs() / first[8]).abs() < 1e-12);
 }
 
+/// In space too: released at rest at a tilt θ, the top falls about its fixed point with
+/// `A' θ̈ = m g l sin θ` (`A' = A + m l²`), and the point pushes with `m (a − g)`; and
+/// `--method all` proves the three methods equal on the arm.
+#[test]
+fn spatial_reactions_along_a_trajectory() {
+    let o = eom(&[
+        "simulate",
+        "models/heavy_top.toml",
+        "--initial",
+        "theta=0.7",
+        "--t-end",
+        "0.01",
+        "--samples",
+        "2",
+        "--reactions",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert!(header.ends_with(",F_x,F_y,F_z"), "{header}");
+    let row: Vec<f64> = lines.next().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    let f = &row[row.len() - 3..];
+    let (m, l, a, g, theta) = (0.5, 0.04, 0.0002, 9.81, 0.7f64);
+    let theta_dd = m * g * l * theta.sin() / (a + m * l * l);
+    // The centre of mass l (sin ψ sin θ, −cos ψ sin θ, cos θ) at ψ = 0, θ̇ = 0.
+    let closed = [0.0, -m * l * theta.cos() * theta_dd, m * g - m * l * theta.sin() * theta_dd];
+    for (x, y) in f.iter().zip(closed) {
+        assert!((x - y).abs() < 1e-9, "{f:?} against {closed:?}");
+    }
+    let o = eom(&["derive", "models/rrr_arm.toml", "--method", "all"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    for m in ["Newton–Euler", "Kane's method"] {
+        let line = format!("# Lagrange and {m} agree: M and F are equal, by canonical form");
+        assert!(text.contains(&line), "{text}");
+    }
+}
+
 #[test]
 fn derive_by_kane_and_by_every_method() {
     let o = eom(&["derive", "models/wheel_rod_motor.toml", "--method", "kane"]);

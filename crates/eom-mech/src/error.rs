@@ -81,6 +81,14 @@ pub enum MechError {
         /// The body.
         body: String,
     },
+    /// A spatial joint whose kind needs an axis has none.
+    #[error("the {kind} joint `{joint}` needs an `axis`: the axis of its frame it {}", if kind == "rod" { "lies along" } else { "turns about" })]
+    JointAxis {
+        /// The joint.
+        joint: String,
+        /// Its kind.
+        kind: String,
+    },
     /// A joint or contact has the wrong number of reaction components.
     #[error("`{of}` has {found} reaction components, expected {expected}")]
     ReactionArity {
@@ -221,9 +229,6 @@ pub enum MechError {
     /// Kane's method as eom writes it does not apply to the system.
     #[error("Kane's method needs {0}")]
     NotForKane(String),
-    /// A system Newton–Euler does not cover yet.
-    #[error("Newton–Euler needs {0}")]
-    NotForNewton(String),
     /// An expression could not be evaluated (a missing value or a division by zero).
     #[error("{0}")]
     Eval(#[from] eom_sym::SymError),

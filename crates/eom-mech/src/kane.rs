@@ -142,15 +142,7 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         let (partial_angular_velocities, angular_acceleration, inertia_torque) =
             match terms.angular_velocity {
                 Some(w) => {
-                    let alpha = canonical_dt(ex, &w);
-                    let inertia = solid.inertia.map(|row| row.map(|i| ex.canonical(i)));
-                    let i_alpha = crate::space::mat_vec(ex, &inertia, &alpha);
-                    let i_w = crate::space::mat_vec(ex, &inertia, &w);
-                    let gyro = crate::space::cross(ex, &w, &i_w);
-                    let torque = [0, 1, 2].map(|k| {
-                        let t = ex.add2(i_alpha[k], gyro[k]);
-                        ex.canonical(t)
-                    });
+                    let (alpha, torque) = crate::space::euler_torque(ex, &solid.inertia, &w);
                     (Some(partial(ex, &w)), Some(alpha), Some(torque))
                 }
                 None => (None, None, None),

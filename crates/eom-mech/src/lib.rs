@@ -64,6 +64,7 @@ mod shape;
 mod skeleton;
 mod source;
 mod space;
+mod spatial_joint;
 mod state;
 mod system;
 mod virtual_work;
@@ -78,8 +79,9 @@ pub use kane::{KaneBody, KaneSolid, KaneTerms, kane};
 pub use kinematics::{CheckKind, Constraint, PointCheck, check_constraints};
 pub use lagrange::{lagrange, lagrange_in};
 pub use newton::{
-    Axis, BodyForce, CRAMER_MAX, ForceOrigin, FreeBody, FreeBodyEquation, FrictionCheck,
-    NewtonTerms, Reaction, ReactionAxis, ReducedEquation, Substitution, newton,
+    Axis, BodyForce, CRAMER_BUDGET, CRAMER_MAX, ForceOrigin, FreeBody, FreeBodyEquation,
+    FrictionCheck, NewtonTerms, Reaction, ReactionAxis, ReducedEquation, SpatialBodyForce,
+    SpatialFreeBody, SpatialFreeTorque, Substitution, newton,
 };
 pub use shape::{Part, Shape};
 pub use source::{LOCATE_BUDGET, Largest, Source, largest_canonical};
@@ -87,6 +89,7 @@ pub use space::{
     Axis3, Frame, FrameTerms, Mat3, Orientation, Solid, Vec3, cross, dot, frame_terms, mat_mul,
     mat_t_vec, mat_vec, simple_rotation, transpose,
 };
+pub use spatial_joint::{ReactionPart, SpatialJoint, SpatialJointKind};
 pub use state::{Block, State};
 pub use system::{
     Body, Contact, ContactKind, Definition, Joint, JointKind, Load, LoadKind, Parameter, Quantity,

@@ -146,6 +146,24 @@ pub fn cross(ex: &mut Exprs, a: &Vec3, b: &Vec3) -> Vec3 {
     out
 }
 
+/// A body's angular acceleration `α = ω̇` and Euler's `I α + ω × I ω`, canonical, from
+/// its angular velocity `ω` and inertia tensor `I` in its own frame's components.
+pub fn euler_torque(ex: &mut Exprs, inertia: &Mat3, w: &Vec3) -> (Vec3, Vec3) {
+    let alpha = w.map(|c| {
+        let a = ex.dt(c);
+        ex.canonical(a)
+    });
+    let inertia = inertia.map(|row| row.map(|i| ex.canonical(i)));
+    let i_alpha = mat_vec(ex, &inertia, &alpha);
+    let i_w = mat_vec(ex, &inertia, w);
+    let gyro = cross(ex, w, &i_w);
+    let torque = [0, 1, 2].map(|k| {
+        let t = ex.add2(i_alpha[k], gyro[k]);
+        ex.canonical(t)
+    });
+    (alpha, torque)
+}
+
 /// `A v`.
 pub fn mat_vec(ex: &mut Exprs, a: &Mat3, v: &Vec3) -> Vec3 {
     a.map(|row| dot(ex, &row, v))

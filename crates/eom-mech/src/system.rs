@@ -182,6 +182,9 @@ pub struct System {
     pub joints: Vec<Joint>,
     /// Contacts of bodies with the ground (Newton–Euler: their reaction forces).
     pub contacts: Vec<Contact>,
+    /// Joints between spatial bodies (Newton–Euler in space: their reaction forces and
+    /// moments).
+    pub spatial_joints: Vec<crate::SpatialJoint>,
     /// How the model is drawn, where it says so (a model file's `[[shapes]]`): no method
     /// derives anything from them; an animation draws them instead of the default shapes
     /// of their bodies.
@@ -341,6 +344,7 @@ impl System {
             loads: Vec::new(),
             joints: Vec::new(),
             contacts: Vec::new(),
+            spatial_joints: Vec::new(),
             shapes: Vec::new(),
             source: None,
         }
@@ -554,10 +558,13 @@ impl System {
         for c in &self.contacts {
             out.extend(c.reactions.iter().map(|r| (c.name.as_str(), r)));
         }
+        for j in &self.spatial_joints {
+            out.extend(j.reactions.iter().map(|r| (j.name.as_str(), r)));
+        }
         out
     }
 
-    fn check_reaction_names(&self, new: &[ReactionComponent]) -> Result<(), MechError> {
+    pub(crate) fn check_reaction_names(&self, new: &[ReactionComponent]) -> Result<(), MechError> {
         for (k, r) in new.iter().enumerate() {
             let taken = self.exprs.lookup(&r.name).is_some()
                 || self.definitions.iter().any(|d| d.name == r.name)

@@ -138,6 +138,10 @@ pub(crate) struct RawJoint {
     pub bodies: Option<Spanned<Vec<Text>>>,
     pub point: Option<Spanned<Vec<Text>>>,
     pub reactions: Option<Spanned<Vec<Text>>>,
+    /// Spatial joints: the point by name, the frame of the components, the axis.
+    pub at: Option<Text>,
+    pub frame: Option<Text>,
+    pub axis: Option<Text>,
 }
 
 /// A body's contact with the ground.

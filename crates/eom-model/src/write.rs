@@ -205,6 +205,26 @@ pub fn to_toml(sys: &System, header: &str) -> String {
         );
         optional(&mut out, "description", &j.description);
     }
+    for j in &sys.spatial_joints {
+        let bodies: Vec<String> =
+            j.bodies.iter().map(|b| quote(b.as_deref().unwrap_or("ground"))).collect();
+        let _ = writeln!(
+            out,
+            "\n[[joints]]\ntype = {}\nname = {}\nbodies = [{}]\npoint = {}",
+            quote(j.kind.name()),
+            quote(&j.name),
+            bodies.join(", "),
+            vector3(j.point),
+        );
+        if let Some(f) = &j.frame {
+            let _ = writeln!(out, "frame = {}", quote(f));
+        }
+        if let Some(a) = j.axis {
+            let _ = writeln!(out, "axis = {}", quote(a.name()));
+        }
+        let _ = writeln!(out, "reactions = {}", reactions(&j.reactions));
+        optional(&mut out, "description", &j.description);
+    }
     for c in &sys.contacts {
         let kind = match c.kind {
             ContactKind::Rolling => "rolling",

@@ -13,6 +13,7 @@ mod doc;
 mod json;
 mod kane;
 mod newton;
+mod newton_space;
 mod space;
 mod steps;
 mod text;

@@ -9,7 +9,7 @@ use crate::doc::{Block, Document};
 use crate::steps::{matrix, sub, tex, vector};
 
 /// A factor, parenthesized when it is a sum.
-fn factor(ex: &Exprs, id: Id) -> String {
+pub(crate) fn factor(ex: &Exprs, id: Id) -> String {
     match ex.node(id) {
         Node::Add(_) => format!("\\left({}\\right)", tex(ex, id)),
         _ => tex(ex, id),
@@ -17,7 +17,7 @@ fn factor(ex: &Exprs, id: Id) -> String {
 }
 
 /// A reaction component as the force it is: `F_{x}` or `-F_{x}`.
-fn signed(name: &str, negated: bool) -> String {
+pub(crate) fn signed(name: &str, negated: bool) -> String {
     let n = eom_sym::name_to_latex(name);
     if negated { format!("-{n}") } else { n }
 }
@@ -62,8 +62,8 @@ fn labels(eq: &Equations, fb: &FreeBody, body: usize) -> [(String, bool); 3] {
 /// The left-hand side of a free-body equation as the paper writes it: `m_w \ddot{x}`.
 fn lhs_label(ex: &Exprs, fb: &FreeBody, axis: Axis, label: &str) -> String {
     let coefficient = match axis {
-        Axis::X | Axis::Y => Some(fb.mass),
         Axis::Rotation => fb.inertia,
+        _ => Some(fb.mass),
     };
     match coefficient {
         _ if label == "0" => "0".to_string(),
@@ -77,12 +77,12 @@ fn axis_index(axis: Axis) -> usize {
     match axis {
         Axis::X => 0,
         Axis::Y => 1,
-        Axis::Rotation => 2,
+        _ => 2,
     }
 }
 
 /// `(N3)`: how the free-body equations are referred to.
-fn tag(k: usize) -> String {
+pub(crate) fn tag(k: usize) -> String {
     format!("\\qquad (\\mathrm{{N}}{})", k + 1)
 }
 
@@ -105,8 +105,19 @@ pub(crate) fn newton_document(eq: &Equations) -> Document {
         sys.coordinates.iter().map(|c| format!("${}$", ex.symbol_latex(c.symbol))).collect();
     let unknowns: Vec<String> =
         eq.reactions().iter().map(|r| format!("${}$", eom_sym::name_to_latex(&r.name))).collect();
+    let (what, balance) = if sys.is_spatial() {
+        (
+            "reaction forces and moments",
+            "$m\\, \\boldsymbol{a} = \\sum \\boldsymbol{F}$ and $\\boldsymbol{I}\\boldsymbol{\\alpha} + \\boldsymbol{\\omega} \\times \\boldsymbol{I}\\boldsymbol{\\omega} = \\sum \\boldsymbol{M}$",
+        )
+    } else {
+        (
+            "reaction forces",
+            "$m\\, \\ddot{\\boldsymbol{r}} = \\sum \\boldsymbol{F}$ and $\\Theta\\, \\ddot\\theta = \\sum M$",
+        )
+    };
     d.para(format!(
-        "Derivation by Newton–Euler (free bodies): every body is cut free and its joints and contacts are replaced by their reaction forces {}, unknowns of the free-body equations $m\\, \\ddot{{\\boldsymbol{{r}}}} = \\sum \\boldsymbol{{F}}$ and $\\Theta\\, \\ddot\\theta = \\sum M$ about the centre of mass; eliminating the reactions leaves the equations of motion. The generalized coordinates are {}; the state is $[q, \\dot q]$.",
+        "Derivation by Newton–Euler (free bodies): every body is cut free and its joints and contacts are replaced by their {what} {}, unknowns of the free-body equations {balance} about the centre of mass; eliminating the reactions leaves the equations of motion. The generalized coordinates are {}; the state is $[q, \\dot q]$.",
         list(&unknowns),
         list(&q)
     ));
@@ -117,13 +128,23 @@ pub(crate) fn newton_document(eq: &Equations) -> Document {
 
 /// The Newton–Euler sections proper (after the shared preamble).
 pub(crate) fn newton_blocks(d: &mut Document, eq: &Equations) {
-    let sys = &eq.system;
-    let ex = &sys.exprs;
     let Some(nt) = eq.newton_terms() else {
         d.para("(No Newton–Euler derivation recorded.)".to_string());
         return;
     };
 
+    if !nt.solids.is_empty() {
+        crate::newton_space::blocks(d, eq, nt);
+    } else {
+        planar_blocks(d, eq, nt);
+    }
+    elimination_blocks(d, eq, nt);
+}
+
+/// The planar sections: joints and contacts, kinematic checks, accelerations, free bodies.
+fn planar_blocks(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
+    let sys = &eq.system;
+    let ex = &sys.exprs;
     d.heading("Joints and contacts");
     let mut r = 0;
     for j in &sys.joints {
@@ -297,7 +318,25 @@ pub(crate) fn newton_blocks(d: &mut Document, eq: &Equations) {
         }
         d.math(lines);
     }
+}
 
+/// How a free-body equation's left-hand side is shown among the equations left.
+fn shown_lhs(eq: &Equations, nt: &NewtonTerms, e: &eom_mech::FreeBodyEquation) -> String {
+    let ex = &eq.system.exprs;
+    if e.axis.is_spatial() {
+        return crate::newton_space::lhs_label(ex, nt, e);
+    }
+    let fb = &nt.free_bodies[e.body];
+    let (label, own) = labels(eq, fb, e.body)[axis_index(e.axis)].clone();
+    let shown = lhs_label(ex, fb, e.axis, &label);
+    if own { format!("{shown} = {}", tex(ex, e.lhs)) } else { shown }
+}
+
+/// The sections every model shares: the elimination, the equations left, the equations
+/// of motion, the reactions.
+fn elimination_blocks(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
+    let sys = &eq.system;
+    let ex = &sys.exprs;
     d.heading("Eliminating the reactions");
     d.para("Each reaction is solved from a free-body equation in which its coefficient is a number (where there is one) and substituted into the others, in $\\ddot q$ with eq. (1) differentiated twice:".to_string());
     let mut lines = Vec::new();
@@ -322,23 +361,20 @@ pub(crate) fn newton_blocks(d: &mut Document, eq: &Equations) {
     d.para("The free-body equations not used for a reaction, every reaction substituted (the paper's eq. 7, 8), simplest first:".to_string());
     let mut lines = Vec::new();
     for r in &nt.reduced {
-        let e = &nt.equations[r.equation];
-        let fb = &nt.free_bodies[e.body];
-        let label = labels(eq, fb, e.body)[axis_index(e.axis)].0.clone();
-        let shown = lhs_label(ex, fb, e.axis, &label);
-        let lhs = if labels(eq, fb, e.body)[axis_index(e.axis)].1 {
-            format!("{shown} = {}", tex(ex, e.lhs))
-        } else {
-            shown
-        };
+        let lhs = shown_lhs(eq, nt, &nt.equations[r.equation]);
         lines.push(format!("{lhs} &= {}{}", tex(ex, r.rhs), tag(r.equation)));
     }
     d.math(lines);
 
     d.heading("Equations of motion");
     let qdd: Vec<String> = eq.state.speed_rates.iter().map(|&s| ex.symbol_latex(s)).collect();
+    let projection = if sys.is_spatial() {
+        "$\\sum_b (m_b \\boldsymbol{a}_b - \\sum \\boldsymbol{F}) \\cdot \\frac{\\partial \\boldsymbol{v}_b}{\\partial \\dot q_i} + (\\boldsymbol{I}_b\\boldsymbol{\\alpha}_b + \\boldsymbol{\\omega}_b \\times \\boldsymbol{I}_b\\boldsymbol{\\omega}_b - \\sum \\boldsymbol{M}) \\cdot \\frac{\\partial \\boldsymbol{\\omega}_b}{\\partial \\dot q_i} = 0$"
+    } else {
+        "$\\sum_b (m_b \\ddot{\\boldsymbol{r}}_b - \\sum \\boldsymbol{F}) \\cdot \\frac{\\partial \\boldsymbol{r}_b}{\\partial q_i} + (\\Theta_b \\ddot\\theta_b - \\sum M) \\frac{\\partial \\theta_b}{\\partial q_i} = 0$"
+    };
     d.para(format!(
-        "The free-body equations projected on each coordinate, $\\sum_b (m_b \\ddot{{\\boldsymbol{{r}}}}_b - \\sum \\boldsymbol{{F}}) \\cdot \\frac{{\\partial \\boldsymbol{{r}}_b}}{{\\partial q_i}} + (\\Theta_b \\ddot\\theta_b - \\sum M) \\frac{{\\partial \\theta_b}}{{\\partial q_i}} = 0$: the reactions drop out (they do no virtual work), and row $i$ is Lagrange's equation (9) for $q_i$. $M(q)\\, \\ddot q = F(q, \\dot q, u)$ with $\\ddot q = [{}]$:",
+        "The free-body equations projected on each coordinate, {projection}: the reactions drop out (they do no virtual work), and row $i$ is Lagrange's equation (9) for $q_i$. $M(q)\\, \\ddot q = F(q, \\dot q, u)$ with $\\ddot q = [{}]$:",
         qdd.join(", ")
     ));
     let mut lines = vec![
@@ -374,9 +410,13 @@ fn reactions_section(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
             }
         }
         None => {
+            let why = if eq.state.n_coordinates() > eom_mech::CRAMER_MAX {
+                format!("With more than {} coordinates", eom_mech::CRAMER_MAX)
+            } else {
+                "Multiplied out, Cramer's rule would pass its bound here, so".to_string()
+            };
             d.para(format!(
-                "With more than {} coordinates $M$ is not inverted symbolically: each reaction in terms of $\\ddot q$, to be evaluated with the $\\ddot q$ of a simulation:",
-                eom_mech::CRAMER_MAX
+                "{why} $M$ is not inverted symbolically: each reaction in terms of $\\ddot q$, to be evaluated with the $\\ddot q$ of a simulation:"
             ));
             for r in eq.reactions() {
                 lines.push(format!(
@@ -472,11 +512,15 @@ pub(crate) fn text_extra(eq: &Equations) -> String {
     let Some(nt) = eq.newton_terms() else { return out };
     if nt.determinant.is_some() {
         out.push_str("# reactions, in terms of q, dot(q), u\n");
-    } else {
+    } else if eq.state.n_coordinates() > eom_mech::CRAMER_MAX {
         out.push_str(&format!(
             "# reactions, in terms of ddot(q) (more than {} coordinates)\n",
             eom_mech::CRAMER_MAX
         ));
+    } else {
+        out.push_str(
+            "# reactions, in terms of ddot(q) (Cramer's rule too large to multiply out)\n",
+        );
     }
     for r in eq.reactions() {
         out.push_str(&format!(

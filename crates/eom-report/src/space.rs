@@ -8,7 +8,7 @@ use crate::doc::Document;
 use crate::steps::{matrix, sub, tex, vector};
 
 /// A frame's name as LaTeX (upright, escaped).
-fn frame(name: &str) -> String {
+pub(crate) fn frame(name: &str) -> String {
     format!("\\mathrm{{{}}}", name.replace('_', "\\_"))
 }
 

@@ -20,11 +20,13 @@ mod free_body;
 mod project;
 mod reactions;
 mod record;
+mod space;
 mod unknowns;
 
 pub use record::{
     Axis, BodyForce, CRAMER_MAX, ForceOrigin, FreeBody, FreeBodyEquation, FrictionCheck,
-    NewtonTerms, Reaction, ReactionAxis, ReducedEquation, Substitution,
+    NewtonTerms, Reaction, ReactionAxis, ReducedEquation, SpatialBodyForce, SpatialFreeBody,
+    SpatialFreeTorque, Substitution,
 };
 
 use eom_sym::Id;
@@ -40,13 +42,6 @@ use crate::{Equations, MechError, System};
 /// unknowns), every force load with its body (`on`), and springs and dampers only as
 /// torques between two bodies' angles; a generalized force has no free-body form.
 pub fn newton(system: &System) -> Result<Equations, MechError> {
-    if system.is_spatial() {
-        return Err(MechError::NotForNewton(
-            "a planar model: its free bodies are planar (m r̈ = ΣF, Θ θ̈ = ΣM), and this \
-             model is spatial; derive it by Lagrange's equations or Kane's method"
-                .into(),
-        ));
-    }
     let mut s = Skeleton::new(system, crate::Form::Canonical)?;
     let outer = s.ex().set_budget(Some(CANONICAL_BUDGET));
     let result = derive(&mut s, system);
@@ -62,6 +57,11 @@ pub fn newton(system: &System) -> Result<Equations, MechError> {
 /// a chain of 16 links in absolute angles takes a third of it; one in relative angles
 /// passes it at 9 links.
 pub const CANONICAL_BUDGET: u64 = 600_000;
+
+/// Products of terms Cramer's rule may take for the reactions (within
+/// [`CANONICAL_BUDGET`]); past it they stay in terms of `q̈`, as above [`CRAMER_MAX`]
+/// coordinates.
+pub const CRAMER_BUDGET: u64 = 200_000;
 
 type Derived = (NewtonTerms, project::Projected, crate::skeleton::Energies);
 
@@ -107,38 +107,56 @@ fn derive(s: &mut Skeleton, system: &System) -> Result<Derived, MechError> {
     let energies = s.energies(system)?;
     within(s)?;
 
-    let free_bodies = free_body::cut_free(s.ex(), system, &energies.loads, &unknowns)?;
-    let equations = free_body::balance(s.ex(), &free_bodies);
+    let mut record = NewtonTerms { checks, ..NewtonTerms::default() };
+    let terms = if system.is_spatial() {
+        let solids = space::cut_free(s.ex(), system, &energies, &unknowns)?;
+        record.equations = space::balance(s.ex(), &solids);
+        let speeds = s.state.speeds.clone();
+        let terms = space::projection(s.ex(), &energies, &speeds, &solids, &record.equations);
+        record.solids = solids;
+        terms
+    } else {
+        let free_bodies = free_body::cut_free(s.ex(), system, &energies.loads, &unknowns)?;
+        record.equations = free_body::balance(s.ex(), &free_bodies);
+        let q = s.state.coordinates.clone();
+        let terms = project::planar(s.ex(), system, &q, &free_bodies, &record.equations);
+        record.free_bodies = free_bodies;
+        terms
+    };
     within(s)?;
     let ex = s.ex();
-    let residuals: Vec<Id> = equations
+    let residuals: Vec<Id> = record
+        .equations
         .iter()
         .map(|e| {
             let r = ex.sub(e.lhs, e.rhs);
             ex.canonical(r)
         })
         .collect();
-    let projected = project::project(s, system, &free_bodies, &equations, &residuals, &unknowns)?;
+    let projected = project::project(s, system, &terms, &residuals, &unknowns)?;
     within(s)?;
 
     let ex = s.ex();
-    let elimination = eliminate::eliminate(ex, &equations, &residuals, &unknowns)?;
-    let cramer = reactions::cramer(ex, &projected.mass_matrix, &projected.forcing);
+    let elimination = eliminate::eliminate(ex, &record.equations, &residuals, &unknowns)?;
     let qdd = s.state.speed_rates.clone();
     let ex = s.ex();
-    let reactions = reactions::solved(ex, &unknowns, &elimination.values, cramer.as_ref(), &qdd);
-    let friction = reactions::friction(ex, system, &reactions);
-
-    let record = NewtonTerms {
-        free_bodies,
-        equations,
-        checks,
-        substitutions: elimination.substitutions,
-        reduced: elimination.reduced,
-        reactions,
-        determinant: cramer.map(|c| c.determinant),
-        friction,
-    };
+    // Cramer's rule within a bound of its own: past it, the reactions stay in terms of q̈.
+    let left = ex.budget().map_or(CRAMER_BUDGET, |b| b.limit.saturating_sub(b.used));
+    let outer = ex.set_budget(Some(left.min(CRAMER_BUDGET)));
+    let mut cramer = reactions::cramer(ex, &projected.mass_matrix, &projected.forcing);
+    let mut reactions =
+        reactions::solved(ex, &unknowns, &elimination.values, cramer.as_ref(), &qdd);
+    let over = ex.over_budget();
+    ex.restore_budget(outer);
+    if over && cramer.is_some() {
+        cramer = None;
+        reactions = reactions::solved(ex, &unknowns, &elimination.values, None, &qdd);
+    }
+    record.friction = reactions::friction(ex, system, &reactions);
+    record.substitutions = elimination.substitutions;
+    record.reduced = elimination.reduced;
+    record.reactions = reactions;
+    record.determinant = cramer.map(|c| c.determinant);
     Ok((record, projected, energies))
 }
 

@@ -21,16 +21,24 @@ pub enum ReactionAxis {
     Tangential,
     /// A contact's force along the ground's normal.
     Normal,
+    /// A spatial joint's force along `z` of its frame.
+    Z,
+    /// A spatial joint's moment about an axis of its frame.
+    Moment(crate::Axis3),
 }
 
 impl ReactionAxis {
-    /// In words: `x`, `y`, `tangential`, `normal`.
+    /// In words: `x`, `y`, `z`, `tangential`, `normal`, `moment x`, ….
     pub fn name(self) -> &'static str {
         match self {
             ReactionAxis::X => "x",
             ReactionAxis::Y => "y",
+            ReactionAxis::Z => "z",
             ReactionAxis::Tangential => "tangential",
             ReactionAxis::Normal => "normal",
+            ReactionAxis::Moment(crate::Axis3::X) => "moment x",
+            ReactionAxis::Moment(crate::Axis3::Y) => "moment y",
+            ReactionAxis::Moment(crate::Axis3::Z) => "moment z",
         }
     }
 }
@@ -51,7 +59,8 @@ pub struct Reaction {
     /// The reaction in terms of `q̈`, `q̇`, `q` and `u`, from the free-body equations.
     pub in_accelerations: Id,
     /// The reaction in terms of `q`, `q̇` and `u` alone, `q̈ = M⁻¹F` substituted by
-    /// Cramer's rule; `None` for more than [`CRAMER_MAX`] coordinates.
+    /// Cramer's rule; `None` for more than [`CRAMER_MAX`] coordinates, or where Cramer's
+    /// rule multiplied out would pass [`CRAMER_BUDGET`](crate::CRAMER_BUDGET).
     pub value: Option<Id>,
     /// `det M` times the reaction: `value` is `numerator / det M` (Cramer's rule).
     pub numerator: Option<Id>,
@@ -66,6 +75,19 @@ pub enum Axis {
     Y,
     /// `Θ θ̈ = ΣM` about the centre of mass.
     Rotation,
+    /// `m a_k = ΣF_k` of a spatial body, along its equation axes.
+    Force(crate::Axis3),
+    /// `(I α + ω × I ω)_k = ΣM_k` of a spatial body about its centre of mass, body-frame
+    /// components.
+    Moment(crate::Axis3),
+}
+
+impl Axis {
+    /// Whether the equation is a spatial body's (its `body` indexes
+    /// [`NewtonTerms::solids`]).
+    pub fn is_spatial(self) -> bool {
+        matches!(self, Axis::Force(_) | Axis::Moment(_))
+    }
 }
 
 /// Where a force on a free body comes from.
@@ -113,10 +135,63 @@ pub struct FreeBody {
     pub torques: Vec<(String, Id)>,
 }
 
+/// A force on a spatial free body, with its moment about the body's centre of mass.
+#[derive(Clone, Debug)]
+pub struct SpatialBodyForce {
+    /// Its name: `gravity`, a load's name, a joint's name.
+    pub source: String,
+    /// Where it comes from.
+    pub origin: ForceOrigin,
+    /// The force, along the body's equation axes ([`SpatialFreeBody::axes`]).
+    pub force: crate::Vec3,
+    /// Its point of application, ground components (`None`: the centre of mass).
+    pub point: Option<crate::Vec3>,
+    /// `(p − r) × F` about the centre of mass, body-frame components (zero for a point
+    /// mass).
+    pub moment: crate::Vec3,
+}
+
+/// A torque on a spatial free body: an applied torque, or a joint's reaction moment.
+#[derive(Clone, Debug)]
+pub struct SpatialFreeTorque {
+    /// Its name: a load's name, a joint's name.
+    pub source: String,
+    /// Where it comes from ([`ForceOrigin::Load`] or [`ForceOrigin::Reaction`]).
+    pub origin: ForceOrigin,
+    /// The torque, body-frame components.
+    pub torque: crate::Vec3,
+}
+
+/// One spatial body cut free: its accelerations and every force and torque on it.
+#[derive(Clone, Debug)]
+pub struct SpatialFreeBody {
+    /// The body's name.
+    pub body: String,
+    /// The frame whose axes its force equations, acceleration and forces are along: that
+    /// of the joint which holds it, else its own (`None`: the ground's).
+    pub axes: Option<String>,
+    /// Mass.
+    pub mass: Id,
+    /// The inertia tensor about the centre of mass, body-frame components (`None` for a
+    /// point mass).
+    pub inertia: Option<crate::Mat3>,
+    /// `a`, the acceleration of the centre of mass, along `axes`.
+    pub acceleration: crate::Vec3,
+    /// `α = ω̇`, body-frame components (`None` for a point mass).
+    pub angular_acceleration: Option<crate::Vec3>,
+    /// Euler's `I α + ω × I ω`, body-frame components (`None` for a point mass).
+    pub inertia_torque: Option<crate::Vec3>,
+    /// Forces, gravity first, then loads, then reactions.
+    pub forces: Vec<SpatialBodyForce>,
+    /// Torques, loads first, then the joints' reaction moments.
+    pub torques: Vec<SpatialFreeTorque>,
+}
+
 /// One free-body equation `lhs = rhs` (the paper's eq. 5 and 6).
 #[derive(Clone, Debug)]
 pub struct FreeBodyEquation {
-    /// Index into [`NewtonTerms::free_bodies`].
+    /// Index into [`NewtonTerms::free_bodies`] (into [`NewtonTerms::solids`] for a
+    /// spatial axis).
     pub body: usize,
     /// Which balance.
     pub axis: Axis,
@@ -159,7 +234,7 @@ pub struct FrictionCheck {
     pub normal: Id,
     /// `|F_T| / F_N`: the static friction coefficient rolling needs at least.
     pub ratio: Id,
-    /// Whether the expressions are in terms of `q̈` (more than [`CRAMER_MAX`] coordinates)
+    /// Whether the expressions are in terms of `q̈` (no Cramer's rule, see [`Reaction::value`])
     /// rather than `q`, `q̇` and `u` alone.
     pub in_accelerations: bool,
 }
@@ -169,6 +244,8 @@ pub struct FrictionCheck {
 pub struct NewtonTerms {
     /// Every body cut free.
     pub free_bodies: Vec<FreeBody>,
+    /// Every spatial body cut free.
+    pub solids: Vec<SpatialFreeBody>,
     /// The free-body equations, per body `x`, `y`, rotation (eq. 5, 6).
     pub equations: Vec<FreeBodyEquation>,
     /// The kinematic checks of joints, contacts and forces.
@@ -179,7 +256,7 @@ pub struct NewtonTerms {
     pub reduced: Vec<ReducedEquation>,
     /// The reactions of the joints and contacts, solved, joints first then contacts.
     pub reactions: Vec<Reaction>,
-    /// `det M`, the denominator of Cramer's rule (`None` above [`CRAMER_MAX`] coordinates).
+    /// `det M`, the denominator of Cramer's rule (`None` where it is not applied).
     pub determinant: Option<Id>,
     /// Per rolling contact.
     pub friction: Vec<FrictionCheck>,

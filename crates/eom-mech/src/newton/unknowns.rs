@@ -26,6 +26,16 @@ impl Unknown {
 /// `m r̈ = ΣF` and `Θ θ̈ = ΣM` need masses and inertias that do not change with the
 /// coordinates.
 pub(crate) fn constant_masses(ex: &Exprs, system: &System, state: &State) -> Result<(), MechError> {
+    let solids = system.solids.iter().map(|b| (&b.name, b.mass, b.inertia.as_flattened()));
+    for (name, mass, inertia) in solids {
+        let entries =
+            std::iter::once(("mass", mass)).chain(inertia.iter().map(|&i| ("inertia", i)));
+        for (what, e) in entries {
+            if state.coordinates.iter().any(|&s| ex.contains(e, s)) {
+                return Err(MechError::VariableMass { body: name.clone(), what: what.into() });
+            }
+        }
+    }
     for b in &system.bodies {
         for (what, e) in [("mass", Some(b.mass)), ("inertia", b.inertia)] {
             if let Some(e) = e
@@ -38,7 +48,18 @@ pub(crate) fn constant_masses(ex: &Exprs, system: &System, state: &State) -> Res
     Ok(())
 }
 
-/// One unknown per reaction component, joints first then contacts, in model order.
+/// A spatial joint's component as the reaction axis it is.
+fn axis_of(part: crate::ReactionPart) -> ReactionAxis {
+    match part {
+        crate::ReactionPart::Force(crate::Axis3::X) => ReactionAxis::X,
+        crate::ReactionPart::Force(crate::Axis3::Y) => ReactionAxis::Y,
+        crate::ReactionPart::Force(crate::Axis3::Z) => ReactionAxis::Z,
+        crate::ReactionPart::Moment(a) => ReactionAxis::Moment(a),
+    }
+}
+
+/// One unknown per reaction component, joints first then contacts, then spatial joints,
+/// in model order.
 pub(crate) fn declare(ex: &mut Exprs, system: &System) -> Result<Vec<Unknown>, MechError> {
     let mut unknowns: Vec<Unknown> = Vec::new();
     for j in &system.joints {
@@ -62,6 +83,11 @@ pub(crate) fn declare(ex: &mut Exprs, system: &System) -> Result<Vec<Unknown>, M
             unknowns.push(unknown(ex, spec, component, &c.name)?);
         }
     }
+    for j in &system.spatial_joints {
+        for (spec, part) in j.reactions.iter().zip(j.parts()) {
+            unknowns.push(unknown(ex, spec, axis_of(part), &j.name)?);
+        }
+    }
     Ok(unknowns)
 }
 
@@ -82,9 +108,12 @@ fn unknown(
     Ok(Unknown { component, of: of.to_string(), spec: spec.clone(), symbol, id })
 }
 
-/// One unknown per free-body equation: 3 per body with an angle, 2 per point mass, equal
-/// to the coordinates plus the reaction unknowns.
+/// One unknown per free-body equation: 3 per body with an angle, 2 per point mass (6 and
+/// 3 in space), equal to the coordinates plus the reaction unknowns.
 pub(crate) fn count(system: &System, unknowns: usize) -> Result<usize, MechError> {
+    if system.is_spatial() {
+        return count_spatial(system, unknowns);
+    }
     let rigid = system.bodies.iter().filter(|b| b.angle.is_some()).count();
     let points = system.bodies.len() - rigid;
     let equations = 3 * rigid + 2 * points;
@@ -112,4 +141,30 @@ fn count_message(equations: usize, rigid: usize, points: usize, n: usize, k: usi
             n + k - equations
         )
     }
+}
+
+fn count_spatial(system: &System, k: usize) -> Result<usize, MechError> {
+    let rigid = system.solids.iter().filter(|b| b.frame.is_some()).count();
+    let points = system.solids.len() - rigid;
+    let equations = 6 * rigid + 3 * points;
+    let n = system.coordinates.len();
+    if equations == n + k {
+        return Ok(equations);
+    }
+    let what = format!(
+        "Newton–Euler needs one unknown per free-body equation: {equations} equations (6 for each of {rigid} bodies with a frame, 3 for each of {points} point masses), but {n} coordinates and {k} reaction components make {}",
+        n + k
+    );
+    Err(MechError::ReactionCount(if equations > n + k {
+        let missing = equations - n - k;
+        format!(
+            "{what}: {missing} reaction component{} missing; every constraint the kinematics impose (a hinge, a ball joint, a rod) needs a [[joints]] entry, and a body turning about fewer axes than three needs a revolute joint, not a spherical one",
+            if missing == 1 { " is" } else { "s are" }
+        )
+    } else {
+        format!(
+            "{what}: {} reaction components too many; a joint repeats a constraint, or transmits a moment about an axis the kinematics let turn",
+            n + k - equations
+        )
+    }))
 }

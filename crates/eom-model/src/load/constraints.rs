@@ -77,21 +77,36 @@ impl Loader<'_> {
         what: &str,
         reactions: Reactions,
     ) -> Option<Vec<ReactionComponent>> {
-        let (name, axes) = (name_t.get_ref(), reactions.axes);
+        let name = name_t.get_ref();
+        let defaults: Vec<String> =
+            reactions.axes.iter().map(|a| format!("F_{name}_{a}")).collect();
+        self.reaction_names(given, name_t, what, &defaults, reactions.meaning)
+    }
+
+    /// The reaction components of a joint or contact: given, or `defaults`; `meaning` says
+    /// what they are, for the hint when the wrong number of names is given.
+    pub(super) fn reaction_names(
+        &mut self,
+        given: Option<&Spanned<Vec<Text>>>,
+        name_t: &Text,
+        what: &str,
+        defaults: &[String],
+        meaning: &str,
+    ) -> Option<Vec<ReactionComponent>> {
         let items: Vec<(ReactionComponent, Range<usize>, bool)> = match given {
             Some(r) => {
-                if r.get_ref().len() != axes.len() {
+                if r.get_ref().len() != defaults.len() {
                     self.diags.push(
                         Diagnostic::new(
                             format!(
                                 "the reactions of {what} must be {} name{}, found {}",
-                                axes.len(),
-                                if axes.len() == 1 { "" } else { "s" },
+                                defaults.len(),
+                                if defaults.len() == 1 { "" } else { "s" },
                                 r.get_ref().len()
                             ),
                             r.span(),
                         )
-                        .help(format!("name {}", reactions.meaning)),
+                        .help(format!("name {meaning}")),
                     );
                     return None;
                 }
@@ -100,10 +115,10 @@ impl Loader<'_> {
                     .map(|t| (ReactionComponent::parse(t.get_ref()), t.span(), true))
                     .collect()
             }
-            None => axes
+            None => defaults
                 .iter()
-                .map(|a| {
-                    let c = ReactionComponent { name: format!("F_{name}_{a}"), negated: false };
+                .map(|n| {
+                    let c = ReactionComponent { name: n.clone(), negated: false };
                     (c, name_t.span(), false)
                 })
                 .collect(),

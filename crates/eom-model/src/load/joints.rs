@@ -67,6 +67,14 @@ fn revolute(_: &mut Loader<'_>, _: &Spanned<RawJoint>) -> Option<JointKind> {
 impl Loader<'_> {
     pub(super) fn joint(&mut self, table: &Spanned<RawJoint>) {
         let j = table.get_ref();
+        for (key, t) in [("at", &j.at), ("frame", &j.frame), ("axis", &j.axis)] {
+            if let Some(t) = t {
+                self.diags.push(
+                    Diagnostic::new(format!("`{key}` is a key of joints in space"), t.span())
+                        .help("the model is planar: a planar joint has `bodies`, `point = [\"x\", \"y\"]` and `reactions`; give gravity three components, or declare frames, to make the model spatial"),
+                );
+            }
+        }
         let kind = self.kind::<JointType>(&j.kind);
         let name = self.constraint_name(&j.name, JointType::NOUN);
         let what = format!("joint `{}`", j.name.get_ref());
@@ -101,7 +109,11 @@ impl Loader<'_> {
     }
 
     /// The two bodies of a joint; `None` in the pair is the ground.
-    fn joint_bodies(&mut self, b: &Spanned<Vec<Text>>, what: &str) -> Option<[Option<String>; 2]> {
+    pub(super) fn joint_bodies(
+        &mut self,
+        b: &Spanned<Vec<Text>>,
+        what: &str,
+    ) -> Option<[Option<String>; 2]> {
         let items = b.get_ref();
         if items.len() != 2 {
             self.diags.push(

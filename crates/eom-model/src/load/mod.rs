@@ -12,6 +12,7 @@ mod quantities;
 mod read;
 mod shapes;
 mod space;
+mod space_joints;
 
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
@@ -211,9 +212,11 @@ impl<'a> Loader<'a> {
             self.load(l, k + 1);
         }
         if self.spatial {
+            for j in &raw.joints {
+                self.spatial_joint(j);
+            }
             let planar_only = [
-                ("joints", raw.joints.iter().map(|j| j.span()).collect::<Vec<_>>()),
-                ("contacts", raw.contacts.iter().map(|c| c.span()).collect()),
+                ("contacts", raw.contacts.iter().map(|c| c.span()).collect::<Vec<_>>()),
                 ("shapes", raw.shapes.iter().map(|s| s.span()).collect()),
             ];
             for (table, spans) in planar_only {
@@ -222,7 +225,7 @@ impl<'a> Loader<'a> {
                         Diagnostic::new(format!("[[{table}]] are planar, and this model is spatial"), span)
                             .help(match table {
                                 "shapes" => "animations draw planar models; remove the shape",
-                                _ => "joints and contacts serve eom's Newton–Euler, which is planar; Lagrange's and Kane's methods need none: remove it",
+                                _ => "contacts with the flat ground are planar; in space a body held by the ground is joined to it by a [[joints]] entry (`revolute`, `spherical` or `rod`)",
                             }),
                     );
                 }
