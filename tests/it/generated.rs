@@ -5,8 +5,8 @@
 //! the `eom_sim::Dynamics` impl.
 
 use eom_models::{
-    cart_pole, cart_pole_shapes, double_pendulum, heavy_top, rrr_arm, spherical_pendulum,
-    wheel_rod, wheel_rod_couple, wheel_rod_friction, wheel_rod_motor,
+    cart_pole, cart_pole_shapes, double_pendulum, heavy_top, heavy_top_body_rates, rrr_arm,
+    spherical_pendulum, wheel_rod, wheel_rod_couple, wheel_rod_friction, wheel_rod_motor,
 };
 use eom_sim::Dynamics;
 use eom_sym::{Id, Symbol, Tape};
@@ -79,7 +79,14 @@ fn random_point<C: Case>(rng: &mut Rng, n: usize, nu: usize) -> (Vec<f64>, Vec<f
             .map(|i| if i < n { rng.uniform(-PI, PI) } else { rng.uniform(-5.0, 5.0) })
             .collect();
         let u: Vec<f64> = (0..nu).map(|_| rng.uniform(-5.0, 5.0)).collect();
-        if well_conditioned(&C::mass_matrix::<f64>(&x[..n])) {
+        // Declared speeds: away from where the kinematic equations `q̇ = W u` are
+        // singular too (every entry of `W`, the rates of unit speeds, at most 4).
+        let kinematics_fine = (0..n).all(|k| {
+            let mut unit = x.clone();
+            unit[n..].iter_mut().enumerate().for_each(|(j, s)| *s = if j == k { 1.0 } else { 0.0 });
+            C::rhs::<f64>(&unit, &u)[..n].iter().all(|r| r.abs() <= 4.0)
+        });
+        if kinematics_fine && well_conditioned(&C::mass_matrix::<f64>(&x[..n])) {
             return (x, u);
         }
     }
@@ -243,6 +250,7 @@ case!(CartPole, cart_pole, CartPole, [m_c, m_p, l, Theta_p, g]);
 case!(CartPoleShapes, cart_pole_shapes, CartPoleShapes, [m_c, m_p, l, Theta_p, g]);
 case!(DoublePendulum, double_pendulum, DoublePendulum, [m_1, m_2, l_1, l_2, g]);
 case!(HeavyTop, heavy_top, HeavyTop, [m, l, A, C, g]);
+case!(HeavyTopBodyRates, heavy_top_body_rates, HeavyTopBodyRates, [m, l, A, C, g]);
 case!(RrrArm, rrr_arm, RrrArm, [m_1, m_2, m_3, h, d, l_2, l_3, J_1, J_1t, J_2, J_2a, J_3, J_3a, g]);
 case!(SphericalPendulum, spherical_pendulum, SphericalPendulum, [m, l, g]);
 case!(WheelRod, wheel_rod, WheelRod, [m_r, Theta_r, m_w, Theta_w, l, r, g]);
@@ -262,6 +270,7 @@ macro_rules! for_every_model {
         $f::<CartPoleShapes>();
         $f::<DoublePendulum>();
         $f::<HeavyTop>();
+        $f::<HeavyTopBodyRates>();
         $f::<RrrArm>();
         $f::<SphericalPendulum>();
         $f::<WheelRod>();
@@ -288,6 +297,7 @@ fn every_model_file_is_covered() {
         CartPoleShapes::NAME,
         DoublePendulum::NAME,
         HeavyTop::NAME,
+        HeavyTopBodyRates::NAME,
         RrrArm::NAME,
         SphericalPendulum::NAME,
         WheelRod::NAME,
@@ -496,7 +506,13 @@ fn generated_vs_tape_vs_eval<C: Case>() {
 
         // rhs and accelerations: generated (Cramer) against both numeric solves.
         let rhs = C::rhs::<f64>(&x, &u);
-        assert_all_close(&rhs[..n], qd, 0.0, &|| what("rhs q̇ part"));
+        if sym.eq.state.identity_kinematics(ex) {
+            assert_all_close(&rhs[..n], qd, 0.0, &|| what("rhs q̇ part"));
+        } else {
+            // The kinematic equations q̇ = W(q) u of declared speeds, evaluated.
+            let rates = ex.eval_many(&sym.eq.state.kinematic, &value).unwrap();
+            assert_all_close(&rhs[..n], &rates, 1e-12, &|| what("rhs q̇ part"));
+        }
         let acc = C::accelerations::<f64>(q, qd, &u);
         assert_all_close(&rhs[n..], &acc, 0.0, &|| what("rhs vs accelerations"));
         worst_tape = worst_tape.max(worst_rel(&acc, &by_tape.acc));

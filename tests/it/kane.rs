@@ -39,6 +39,11 @@ fn kane_equals_lagrange_for_every_model() {
         }
         let terms = k.kane_terms().expect("Kane's terms");
         assert_eq!(terms.active.len(), k.dof(), "{name}");
+        if !system.speeds.is_empty() {
+            // The steps are recorded with u = q̇; the equations are in the declared speeds
+            // (`Wᵀ` of them, checked against Euler's equations in `speeds.rs`).
+            continue;
+        }
         // F_r + F_r* = 0 is M u̇ − F: F_r* at u̇ = 0 plus F_r is F.
         let mut ex = k.system.exprs.clone();
         let zero = ex.zero();

@@ -10,4 +10,5 @@ mod newton;
 mod paper;
 mod spatial;
 mod spatial_newton;
+mod speeds;
 mod step_response;

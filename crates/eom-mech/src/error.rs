@@ -81,6 +81,15 @@ pub enum MechError {
         /// The body.
         body: String,
     },
+    /// Declared speeds whose kinematic equations are not `q̇ = W(q) u` with `W` square
+    /// and invertible.
+    #[error("{message}")]
+    Kinematics {
+        /// What is wrong.
+        message: String,
+        /// The coordinate whose equation it is, if one.
+        coordinate: Option<usize>,
+    },
     /// A spatial joint whose kind needs an axis has none.
     #[error("the {kind} joint `{joint}` needs an `axis`: the axis of its frame it {}", if kind == "rod" { "lies along" } else { "turns about" })]
     JointAxis {

@@ -65,6 +65,7 @@ mod skeleton;
 mod source;
 mod space;
 mod spatial_joint;
+mod speeds;
 mod state;
 mod system;
 mod virtual_work;

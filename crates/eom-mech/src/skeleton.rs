@@ -146,6 +146,34 @@ impl Skeleton {
         energies: Energies,
         derivation: Derivation,
     ) -> Result<Equations, MechError> {
+        let (mut mass_matrix, mut forcing, mut generalized_forces) =
+            (mass_matrix, forcing, generalized_forces);
+        let (mut kinetic, mut dissipation, mut derivation) =
+            (energies.kinetic, energies.dissipation, derivation);
+        if !self.sys.speeds.is_empty() {
+            // In the declared speeds (`crate::speeds`).
+            let form = self.form;
+            let declared =
+                (self.sys.speeds.iter().map(|s| s.symbol).collect(), self.sys.kinematics.clone());
+            let change =
+                crate::speeds::InSpeeds::new(&mut self.sys.exprs, declared, &self.state, form);
+            // K in the speeds from the working-form velocities, so that `q̇ = W u` meets the
+            // factors it cancels (`sin θ · (…)/sin θ`) before the canonical form multiplies
+            // out; `M` is its Hessian in `u`.
+            let system = self.sys.clone();
+            self.form = Form::Working;
+            let working = self.energies(&system);
+            self.form = form;
+            let ex = &mut self.sys.exprs;
+            kinetic = change.of(ex, working?.kinetic);
+            forcing = change.equations(ex, &mass_matrix, &forcing).1;
+            mass_matrix = change.hessian(ex, kinetic);
+            let q: Vec<Id> = generalized_forces.iter().map(|&g| change.of(ex, g)).collect();
+            generalized_forces = change.rows(ex, &q);
+            dissipation = change.of(ex, dissipation);
+            change.derivation(ex, &mut derivation);
+            self.state = change.state;
+        }
         let inputs: Vec<Symbol> = self.sys.inputs.iter().map(|u| u.symbol).collect();
         let form = self.form;
         let input_matrix = input_matrix(self.ex(), &forcing, &inputs, form);
@@ -155,9 +183,9 @@ impl Skeleton {
             mass_matrix,
             forcing,
             input_matrix,
-            kinetic_energy: energies.kinetic,
+            kinetic_energy: kinetic,
             potential_energy: energies.potential,
-            dissipation: energies.dissipation,
+            dissipation,
             generalized_forces,
             bodies: energies.bodies,
             frames: energies.frames,

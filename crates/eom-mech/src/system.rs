@@ -165,6 +165,11 @@ pub struct System {
     pub coordinates: Vec<Quantity>,
     /// Inputs, in model order.
     pub inputs: Vec<Quantity>,
+    /// Generalized speeds the model declares (empty: the coordinates' rates).
+    pub speeds: Vec<Quantity>,
+    /// With declared speeds, the kinematic equations: `q̇ᵢ = kinematics[i]`, linear in the
+    /// speeds, one per coordinate (empty otherwise).
+    pub kinematics: Vec<Id>,
     /// Named helper expressions.
     pub definitions: Vec<Definition>,
     /// The gravitational acceleration vector `[g_x, g_y, g_z]` (`g_z` is zero in a planar
@@ -336,6 +341,8 @@ impl System {
             parameters: Vec::new(),
             coordinates: Vec::new(),
             inputs: Vec::new(),
+            speeds: Vec::new(),
+            kinematics: Vec::new(),
             definitions: Vec::new(),
             gravity: [zero, zero, zero],
             bodies: Vec::new(),
@@ -367,6 +374,7 @@ impl System {
             .map(|p| &p.quantity)
             .chain(&self.coordinates)
             .chain(&self.inputs)
+            .chain(&self.speeds)
             .any(|q| q.symbol == symbol)
             || self.definitions.iter().any(|d| d.name == name);
         if taken {
@@ -405,6 +413,28 @@ impl System {
         let id = self.exprs.sym(quantity.symbol);
         self.coordinates.push(quantity);
         Ok(id)
+    }
+
+    /// Adds a generalized speed and returns it as an expression.
+    pub fn add_speed(
+        &mut self,
+        name: &str,
+        unit: &str,
+        description: &str,
+    ) -> Result<Id, MechError> {
+        let quantity = self.quantity(name, SymbolKind::Speed, unit, description)?;
+        let id = self.exprs.sym(quantity.symbol);
+        self.speeds.push(quantity);
+        Ok(id)
+    }
+
+    /// Sets the kinematic equations of declared speeds, `q̇ᵢ = rates[i]`: one per
+    /// coordinate, as many speeds as coordinates, each rate linear in the speeds and free of
+    /// velocities and inputs.
+    pub fn set_kinematics(&mut self, rates: Vec<Id>) -> Result<(), MechError> {
+        crate::speeds::check_kinematics(self, &rates)?;
+        self.kinematics = rates;
+        Ok(())
     }
 
     /// Adds an input and returns it as an expression.

@@ -15,7 +15,9 @@ pub(crate) struct RawModel {
     #[serde(default)]
     pub parameters: Vec<Spanned<RawParameter>>,
     #[serde(default)]
-    pub coordinates: Vec<Spanned<RawQuantity>>,
+    pub coordinates: Vec<Spanned<RawCoordinate>>,
+    #[serde(default)]
+    pub speeds: Vec<Spanned<RawQuantity>>,
     #[serde(default)]
     pub inputs: Vec<Spanned<RawQuantity>>,
     #[serde(default)]
@@ -43,6 +45,17 @@ pub(crate) struct RawParameter {
     pub value: Spanned<f64>,
     pub unit: Option<Text>,
     pub description: Option<Text>,
+}
+
+/// A generalized coordinate; `rate` is its kinematic equation when the model declares its
+/// speeds.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawCoordinate {
+    pub name: Text,
+    pub unit: Option<Text>,
+    pub description: Option<Text>,
+    pub rate: Option<Text>,
 }
 
 #[derive(Deserialize, Debug)]

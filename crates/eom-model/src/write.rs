@@ -46,11 +46,18 @@ pub fn to_toml(sys: &System, header: &str) -> String {
         optional(&mut out, "unit", &q.unit);
         optional(&mut out, "description", &q.description);
     }
-    for (table, list) in [("coordinates", &sys.coordinates), ("inputs", &sys.inputs)] {
-        for q in list {
+    let lists =
+        [("coordinates", &sys.coordinates), ("speeds", &sys.speeds), ("inputs", &sys.inputs)];
+    for (table, list) in lists {
+        for (i, q) in list.iter().enumerate() {
             let _ = writeln!(out, "\n[[{table}]]\nname = {}", quote(&q.name));
             optional(&mut out, "unit", &q.unit);
             optional(&mut out, "description", &q.description);
+            if table == "coordinates"
+                && let Some(&rate) = sys.kinematics.get(i)
+            {
+                let _ = writeln!(out, "rate = {}", quote(&ex.to_text(rate)));
+            }
         }
     }
     for d in &sys.definitions {

@@ -14,6 +14,7 @@ include!("cart_pole.rs");
 include!("cart_pole_shapes.rs");
 include!("double_pendulum.rs");
 include!("heavy_top.rs");
+include!("heavy_top_body_rates.rs");
 include!("rrr_arm.rs");
 include!("spherical_pendulum.rs");
 include!("wheel_rod.rs");

@@ -86,8 +86,12 @@ pub(crate) fn kane_blocks(d: &mut Document, eq: &Equations) {
     d.math(lines.collect());
 
     d.heading("Kane's equations");
-    d.para("$F_r + F_r^* = 0$ for every speed (subscripts name the coordinate whose rate the speed is), that is, row by row:".to_string());
-    d.math((0..eq.dof()).map(|i| row_equation(eq, i)).collect());
+    if eq.system.speeds.is_empty() {
+        d.para("$F_r + F_r^* = 0$ for every speed (subscripts name the coordinate whose rate the speed is), that is, row by row:".to_string());
+        d.math((0..eq.dof()).map(|i| row_equation(eq, i)).collect());
+    } else {
+        d.para("$F_r + F_r^* = 0$ for every coordinate's rate as a speed (the subscripts); combined by $W^\\mathsf{T}$, they are Kane's equations in the declared speeds below.".to_string());
+    }
 }
 
 /// One aligned line `∂x_body/∂u_r = …` per speed whose partial is not zero: a vector, or a

@@ -43,7 +43,12 @@ pub fn text(eq: &Equations) -> String {
             out.insert_str(at, "# by Newton–Euler: free bodies, reactions eliminated\n");
             out.push_str(&newton::text_extra(eq));
         }
-        Method::Kane => out.insert_str(at, "# by Kane's method: F_r + F_r* = 0, u = dot(q)\n"),
+        Method::Kane if eq.system.speeds.is_empty() => {
+            out.insert_str(at, "# by Kane's method: F_r + F_r* = 0, u = dot(q)\n")
+        }
+        Method::Kane => {
+            out.insert_str(at, "# by Kane's method: F_r + F_r* = 0 in the declared speeds\n")
+        }
         Method::Lagrange => {}
     }
     out

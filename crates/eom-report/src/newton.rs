@@ -366,6 +366,9 @@ fn elimination_blocks(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
     }
     d.math(lines);
 
+    if !sys.speeds.is_empty() {
+        crate::steps::speeds_section(d, eq);
+    }
     d.heading("Equations of motion");
     let qdd: Vec<String> = eq.state.speed_rates.iter().map(|&s| ex.symbol_latex(s)).collect();
     let projection = if sys.is_spatial() {
@@ -373,10 +376,17 @@ fn elimination_blocks(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
     } else {
         "$\\sum_b (m_b \\ddot{\\boldsymbol{r}}_b - \\sum \\boldsymbol{F}) \\cdot \\frac{\\partial \\boldsymbol{r}_b}{\\partial q_i} + (\\Theta_b \\ddot\\theta_b - \\sum M) \\frac{\\partial \\theta_b}{\\partial q_i} = 0$"
     };
-    d.para(format!(
-        "The free-body equations projected on each coordinate, {projection}: the reactions drop out (they do no virtual work), and row $i$ is Lagrange's equation (9) for $q_i$. $M(q)\\, \\ddot q = F(q, \\dot q, u)$ with $\\ddot q = [{}]$:",
-        qdd.join(", ")
-    ));
+    if sys.speeds.is_empty() {
+        d.para(format!(
+            "The free-body equations projected on each coordinate, {projection}: the reactions drop out (they do no virtual work), and row $i$ is Lagrange's equation (9) for $q_i$. $M(q)\\, \\ddot q = F(q, \\dot q, u)$ with $\\ddot q = [{}]$:",
+            qdd.join(", ")
+        ));
+    } else {
+        d.para(format!(
+            "The free-body equations projected on each coordinate, {projection}: the reactions drop out (they do no virtual work), and row $i$ is Lagrange's equation (9) for $q_i$. Combined by $W^\\mathsf{{T}}$, the rows for the declared speeds (below) are $M(q)\\, \\dot w = F(q, w, u)$ with $\\dot w = [{}]$, $M = \\partial^2 K / \\partial w\\, \\partial w$:",
+            qdd.join(", ")
+        ));
+    }
     let mut lines = vec![
         format!("M &= {}", matrix(ex, &eq.mass_matrix)),
         format!("F &= {}", vector(ex, &eq.forcing)),
@@ -397,7 +407,12 @@ fn reactions_section(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
     let mut lines = Vec::new();
     match nt.determinant {
         Some(det) => {
-            d.para("With $\\ddot q = M^{-1} F$ by Cramer's rule, each reaction as a function of $q$, $\\dot q$ and $u$, over the determinant $D = \\det M > 0$:".to_string());
+            let speeds = if eq.system.speeds.is_empty() {
+                "$\\dot q$"
+            } else {
+                "the declared speeds $w$ (with $\\dot q = W w$)"
+            };
+            d.para(format!("With $\\ddot q = M^{{-1}} F$ by Cramer's rule, each reaction as a function of $q$, {speeds} and $u$, over the determinant $D = \\det M > 0$:"));
             lines.push(format!("D &= {}", tex(ex, det)));
             for r in eq.reactions() {
                 if let Some(v) = r.numerator {

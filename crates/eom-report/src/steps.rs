@@ -109,7 +109,9 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
             format!("\\frac{{\\partial \\Pi}}{{\\partial {}}} &= {}", q[i], tex(ex, t.dpi_dq)),
             format!("Q_{{{}}} &= {}", q[i], tex(ex, t.generalized_force)),
         ];
-        lines.push(row_equation(eq, i));
+        if eq.system.speeds.is_empty() {
+            lines.push(row_equation(eq, i));
+        }
         d.math(lines);
     }
 
@@ -159,10 +161,11 @@ pub(crate) fn head(eq: &Equations, how: &str) -> Document {
             ]
         })
         .collect();
-    rows.extend(sys.inputs.iter().map(|u| {
+    let speeds = sys.speeds.iter().map(|u| (u, "speed"));
+    rows.extend(speeds.chain(sys.inputs.iter().map(|u| (u, "input"))).map(|(u, kind)| {
         vec![
             format!("${}$", ex.symbol_latex(u.symbol)),
-            "input".into(),
+            kind.into(),
             u.unit.clone(),
             u.description.clone(),
         ]
@@ -239,12 +242,22 @@ pub(crate) fn per_body<'a>(
 pub(crate) fn equations_of_motion(d: &mut Document, eq: &Equations) {
     let sys = &eq.system;
     let ex = &sys.exprs;
+    if !sys.speeds.is_empty() {
+        speeds_section(d, eq);
+    }
     d.heading("Equations of motion");
     let qdd: Vec<String> = eq.state.speed_rates.iter().map(|&s| ex.symbol_latex(s)).collect();
-    d.para(format!(
-        "$M(q)\\, \\ddot q = F(q, \\dot q, u)$ with $\\ddot q = [{}]$:",
-        qdd.join(", ")
-    ));
+    if sys.speeds.is_empty() {
+        d.para(format!(
+            "$M(q)\\, \\ddot q = F(q, \\dot q, u)$ with $\\ddot q = [{}]$:",
+            qdd.join(", ")
+        ));
+    } else {
+        d.para(format!(
+            "$M(q)\\, \\dot w = F(q, w, u)$ in the declared speeds, $\\dot w = [{}]$: $M = \\partial^2 K / \\partial w\\, \\partial w$, the Hessian of the kinetic energy in the speeds, and $F = W^\\mathsf{{T}} (F_{{\\dot q}} - M_{{\\dot q}}\\, \\dot W w)$ from the equations in $\\dot q = W w$ (row $k$ the virtual power of the speed $w_k$, Kane's equations in those speeds):",
+            qdd.join(", ")
+        ));
+    }
     let mut lines = vec![
         format!("M &= {}", matrix(ex, &eq.mass_matrix)),
         format!("F &= {}", vector(ex, &eq.forcing)),
@@ -257,6 +270,39 @@ pub(crate) fn equations_of_motion(d: &mut Document, eq: &Equations) {
     if !ex.is_zero(eq.dissipation) {
         lines.push(format!("R &= {}", tex(ex, eq.dissipation)));
     }
+    d.math(lines);
+}
+
+/// The declared speeds and their kinematic equations `q̇ = W(q) w`.
+pub(crate) fn speeds_section(d: &mut Document, eq: &Equations) {
+    let sys = &eq.system;
+    let ex = &sys.exprs;
+    d.heading("Generalized speeds");
+    let w: Vec<String> = sys
+        .speeds
+        .iter()
+        .map(|s| {
+            let what = if s.description.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", s.description)
+            };
+            format!("${}${what}", ex.symbol_latex(s.symbol))
+        })
+        .collect();
+    d.para(format!(
+        "The model declares its own speeds {}, with the kinematic equations $\\dot q = W(q)\\, w$; the steps above are in $\\dot q$, and the equations of motion below in the speeds:",
+        w.join(", ")
+    ));
+    let lines = sys
+        .coordinates
+        .iter()
+        .zip(&eq.state.kinematic)
+        .map(|(c, &k)| {
+            let qd = format!("\\dot{{{}}}", ex.symbol_latex(c.symbol));
+            format!("{qd} &= {}", tex(ex, k))
+        })
+        .collect();
     d.math(lines);
 }
 

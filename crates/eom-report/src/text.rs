@@ -6,12 +6,31 @@ use eom_mech::Equations;
 pub fn text(eq: &Equations) -> String {
     let sys = &eq.system;
     let ex = &sys.exprs;
-    let names: Vec<&str> = sys.coordinates.iter().map(|c| c.name.as_str()).collect();
+    let coordinates: Vec<&str> = sys.coordinates.iter().map(|c| c.name.as_str()).collect();
     let mut out = String::new();
     let line =
         |out: &mut String, lhs: String, rhs: String| out.push_str(&format!("{lhs} = {rhs}\n"));
     out.push_str(&format!("# {}: {}\n", sys.name, sys.title));
-    out.push_str(&format!("# M(q) ddot(q) = F(q, dot(q), u) with q = [{}]\n", names.join(", ")));
+    // The rows and columns are the speeds: the coordinates' rates, or the declared ones.
+    let names: Vec<&str> = if sys.speeds.is_empty() {
+        out.push_str(&format!(
+            "# M(q) ddot(q) = F(q, dot(q), u) with q = [{}]\n",
+            coordinates.join(", ")
+        ));
+        coordinates
+    } else {
+        let speeds: Vec<&str> = sys.speeds.iter().map(|s| s.name.as_str()).collect();
+        out.push_str(&format!(
+            "# M(q) dot(w) = F(q, w, u) with q = [{}] and the declared speeds w = [{}], \
+             dot(q) = W(q) w:\n",
+            coordinates.join(", "),
+            speeds.join(", ")
+        ));
+        for (c, &k) in coordinates.iter().zip(&eq.state.kinematic) {
+            line(&mut out, format!("dot({c})"), ex.to_text(k));
+        }
+        speeds
+    };
     for (i, row) in eq.mass_matrix.iter().enumerate() {
         for (j, &m) in row.iter().enumerate() {
             line(&mut out, format!("M[{}][{}]", names[i], names[j]), ex.to_text(m));

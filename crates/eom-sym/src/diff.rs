@@ -129,7 +129,7 @@ impl Exprs {
     pub fn dt(&mut self, e: Id) -> Id {
         let mut memo: HashMap<Id, Id, FxBuild> = HashMap::default();
         self.derive(e, &mut memo, &mut |ex, t| match ex.symbol_kind(t) {
-            SymbolKind::Coordinate | SymbolKind::Derivative { .. } => {
+            SymbolKind::Coordinate | SymbolKind::Speed | SymbolKind::Derivative { .. } => {
                 let d = ex.derivative(t, 1).expect("time derivative of order above 255");
                 ex.sym(d)
             }

@@ -126,11 +126,11 @@ impl Exprs {
         (self.symbol_name(s), order)
     }
 
-    /// The `order`-th time derivative of `base`: a coordinate, or itself a derivative of
-    /// one (then the orders add). For any other symbol, `None`.
+    /// The `order`-th time derivative of `base`: a coordinate or a speed, or itself a
+    /// derivative of one (then the orders add). For any other symbol, `None`.
     pub fn derivative(&mut self, base: Symbol, order: u8) -> Option<Symbol> {
         let (coordinate, order) = match self.symbol_kind(base) {
-            SymbolKind::Coordinate => (base, order),
+            SymbolKind::Coordinate | SymbolKind::Speed => (base, order),
             SymbolKind::Derivative { of, order: o } => (of, o.checked_add(order)?),
             _ => return None,
         };
@@ -855,7 +855,7 @@ impl Exprs {
         let rank = |n: &Node| match n {
             Node::Num(_) => 0,
             Node::Sym(s) => match self.symbol_kind(*s) {
-                SymbolKind::Derivative { .. } => 3,
+                SymbolKind::Derivative { .. } | SymbolKind::Speed => 3,
                 _ => 1,
             },
             Node::Call(..) => 2,

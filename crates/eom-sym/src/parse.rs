@@ -487,7 +487,7 @@ impl Parser<'_, '_> {
     ) -> Result<Id, SymError> {
         let found = match self.ex.as_sym(arg) {
             Some(s) => match self.ex.symbol_kind(s) {
-                SymbolKind::Coordinate | SymbolKind::Derivative { .. } => {
+                SymbolKind::Coordinate | SymbolKind::Speed | SymbolKind::Derivative { .. } => {
                     let had = match self.ex.symbol_kind(s) {
                         SymbolKind::Derivative { order, .. } => order,
                         _ => 0,
@@ -515,7 +515,7 @@ impl Parser<'_, '_> {
                 let mut had = 0u8;
                 for s in self.ex.free_symbols(arg) {
                     match self.ex.symbol_kind(s) {
-                        SymbolKind::Coordinate => moving = true,
+                        SymbolKind::Coordinate | SymbolKind::Speed => moving = true,
                         SymbolKind::Derivative { order, .. } => {
                             moving = true;
                             had = had.max(order);

@@ -18,9 +18,13 @@ pub enum SymbolKind {
     Parameter,
     /// A generalized coordinate `q`: `d/dt q = dot(q)`.
     Coordinate,
-    /// The `order`-th time derivative of the coordinate `of` (1: `dot(q)`, 2: `ddot(q)`).
+    /// A generalized speed `u` a model declares (a body's angular velocity component),
+    /// with kinematic equations `q̇ = W(q) u`: `d/dt u = dot(u)`.
+    Speed,
+    /// The `order`-th time derivative of the coordinate or speed `of` (1: `dot(q)`, 2:
+    /// `ddot(q)`).
     Derivative {
-        /// The coordinate.
+        /// The coordinate or speed.
         of: Symbol,
         /// How many times it is differentiated (at least 1).
         order: u8,

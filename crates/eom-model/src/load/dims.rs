@@ -67,6 +67,7 @@ impl Loader<'_> {
                 n => format!("a time derivative (of order {n}) of `{}`", ex.symbol_name(s)),
             }),
             SymbolKind::Input => Some(format!("the input `{}`", ex.symbol_name(s))),
+            SymbolKind::Speed => Some(format!("the speed `{}`", ex.symbol_name(s))),
             _ => None,
         });
         let Some(found) = found else { return true };

@@ -180,6 +180,7 @@ impl<'a> Loader<'a> {
             );
         }
         self.definitions(&raw.definitions);
+        self.kinematics(raw);
         if self.spatial {
             self.gravity3(raw.gravity.as_ref());
             self.frames(&raw.frames);

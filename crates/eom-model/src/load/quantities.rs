@@ -7,7 +7,7 @@ use toml::Spanned;
 use super::{Loader, text};
 use crate::diag::{Diagnostic, line_col};
 use crate::names::{RESERVED, is_identifier};
-use crate::raw::{RawDefinition, RawModel, RawParameter, RawQuantity, Text};
+use crate::raw::{RawDefinition, RawModel, RawParameter, Text};
 use crate::units::{Dim, UnitError, unit};
 
 /// What a name of the expressions is declared as.
@@ -15,6 +15,7 @@ use crate::units::{Dim, UnitError, unit};
 enum Declared {
     Parameter,
     Coordinate,
+    Speed,
     Input,
     Definition,
 }
@@ -24,6 +25,7 @@ impl Declared {
         match self {
             Declared::Parameter => "parameter",
             Declared::Coordinate => "coordinate",
+            Declared::Speed => "speed",
             Declared::Input => "input",
             Declared::Definition => "definition",
         }
@@ -67,21 +69,101 @@ impl Loader<'_> {
     /// The `[[coordinates]]` and `[[inputs]]`: names and units.
     pub(super) fn coordinates_and_inputs(&mut self, raw: &RawModel) {
         for c in &raw.coordinates {
-            self.quantity(c.get_ref(), Declared::Coordinate, System::add_coordinate);
+            let c = c.get_ref();
+            let q = (&c.name, c.unit.as_ref(), &c.description);
+            self.quantity(q, Declared::Coordinate, System::add_coordinate);
+        }
+        for s in &raw.speeds {
+            let s = s.get_ref();
+            self.quantity(
+                (&s.name, s.unit.as_ref(), &s.description),
+                Declared::Speed,
+                System::add_speed,
+            );
         }
         for i in &raw.inputs {
-            self.quantity(i.get_ref(), Declared::Input, System::add_input);
+            let i = i.get_ref();
+            self.quantity(
+                (&i.name, i.unit.as_ref(), &i.description),
+                Declared::Input,
+                System::add_input,
+            );
         }
     }
 
-    /// A coordinate or an input, declared as `declared` and added by `add`.
-    fn quantity(&mut self, q: &RawQuantity, declared: Declared, add: AddQuantity) {
-        let Some(name) = self.declare_name(&q.name, declared) else { return };
-        let unit = self.unit(q.unit.as_ref());
+    /// A coordinate, speed or input (its name, unit and description), declared as
+    /// `declared` and added by `add`.
+    fn quantity(
+        &mut self,
+        (name_t, unit_t, description): (&Text, Option<&Text>, &Option<Text>),
+        declared: Declared,
+        add: AddQuantity,
+    ) {
+        let Some(name) = self.declare_name(name_t, declared) else { return };
+        let unit = self.unit(unit_t);
         let u = unit.as_ref().map_or("", |u| u.0.as_str());
-        match add(&mut self.sys, &name, u, &text(&q.description)) {
+        match add(&mut self.sys, &name, u, &text(description)) {
             Ok(id) => self.record_dim(id, unit),
-            Err(e) => self.error(e.to_string(), q.name.span()),
+            Err(e) => self.error(e.to_string(), name_t.span()),
+        }
+    }
+
+    /// With declared `[[speeds]]`, each coordinate's `rate`: its kinematic equation
+    /// `q̇ = rate`, in terms of the coordinates and speeds, in the coordinate's unit per
+    /// second; without, no `rate`.
+    pub(super) fn kinematics(&mut self, raw: &RawModel) {
+        let declared = !raw.speeds.is_empty();
+        let mut rates = Vec::new();
+        let mut ok = true;
+        for c in &raw.coordinates {
+            let c = c.get_ref();
+            match (&c.rate, declared) {
+                (Some(t), false) => {
+                    self.diags.push(
+                        Diagnostic::new("a coordinate's `rate` needs declared [[speeds]]", t.span())
+                            .help("without [[speeds]] the speeds are the coordinates' rates: remove `rate`, or declare the speeds it is written in"),
+                    );
+                    ok = false;
+                }
+                (None, true) => {
+                    self.diags.push(
+                        Diagnostic::new(format!("coordinate `{}` has no `rate`", c.name.get_ref()), c.name.span())
+                            .help("the model declares [[speeds]]: give each coordinate's rate in terms of them, e.g. `rate = \"w_1*cos(phi)\"`"),
+                    );
+                    ok = false;
+                }
+                (Some(t), true) => {
+                    let Some(e) = self.expr(t) else {
+                        ok = false;
+                        continue;
+                    };
+                    let what = format!("the rate of coordinate `{}`", c.name.get_ref());
+                    let q = self.sys.exprs.lookup(c.name.get_ref());
+                    match q.and_then(|q| self.dims.get(&q).copied()) {
+                        Some(d) => {
+                            if let Some(want) = d.div(Dim([0, 0, 1])) {
+                                self.expect_dim(e, want, t, &what);
+                            }
+                        }
+                        None => {
+                            self.check_consistent(e, t, &what);
+                        }
+                    }
+                    rates.push((e, t.span()));
+                }
+                (None, false) => {}
+            }
+        }
+        if !declared || !ok || rates.len() != self.sys.coordinates.len() {
+            return;
+        }
+        let spans: Vec<_> = rates.iter().map(|r| r.1.clone()).collect();
+        if let Err(e) = self.sys.set_kinematics(rates.into_iter().map(|r| r.0).collect()) {
+            let span = match &e {
+                MechError::Kinematics { coordinate: Some(i), .. } => spans[*i].clone(),
+                _ => raw.speeds[0].get_ref().name.span(),
+            };
+            self.error(e.to_string(), span);
         }
     }
 
