@@ -93,6 +93,7 @@ pub fn roots(sys: &eom_mech::System) -> Vec<Id> {
     use eom_mech::LoadKind;
     let mut r: Vec<Id> = sys.gravity.to_vec();
     r.extend(sys.definitions.iter().map(|d| d.value));
+    r.extend(&sys.kinematics);
     for b in &sys.bodies {
         r.push(b.mass);
         r.extend(b.inertia);
