@@ -3,6 +3,7 @@
 //! expressions of the model's symbols (`--column 'E=K + Pi'`), both compiled to tapes.
 
 use std::cell::RefCell;
+use std::collections::HashMap;
 
 use eom_mech::Equations;
 use eom_sym::{Exprs, Id, Symbol, SymbolKind, Tape};
@@ -243,9 +244,14 @@ impl Columns {
         for &s in &symbols {
             allowed.push((ex.symbol_text(s), ex.sym(s)));
         }
-        // `x_dot` for `dot(x)`, as in the CSV's header.
-        for (&q, &v) in eq.state.coordinates.iter().zip(&eq.state.speeds) {
-            allowed.push((format!("{}_dot", ex.symbol_name(q)), ex.sym(v)));
+        // `x_dot` for `dot(x)`, as in the CSV's header: the kinematic equation (with
+        // declared speeds, `q̇ = W w`; else the speed itself).
+        let mut rates: HashMap<Id, Id> = HashMap::new();
+        for (&q, &k) in eq.state.coordinates.iter().zip(&eq.state.kinematic) {
+            allowed.push((format!("{}_dot", ex.symbol_name(q)), k));
+            if let Some(d) = ex.derivative(q, 1) {
+                rates.insert(ex.sym(d), k);
+            }
         }
         for d in &sys.definitions {
             allowed.push((d.name.clone(), d.value));
@@ -262,7 +268,8 @@ impl Columns {
             if names.iter().any(|n| n == name) {
                 return Err(Failure::Usage(format!("--column `{a}`: a second column `{name}`")));
             }
-            values.push(parse(&mut ex, text, a, "--column", &allowed)?);
+            let value = parse(&mut ex, text, a, "--column", &allowed)?;
+            values.push(ex.subs(value, &rates));
             names.push(name.to_string());
         }
         let mut reads = vec![t];

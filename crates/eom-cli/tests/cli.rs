@@ -218,6 +218,35 @@ fn spatial_reactions_along_a_trajectory() {
     }
 }
 
+/// With declared speeds the state is `[q, w]`, and a column's `dot(q)` is the kinematic
+/// equation `q̇ = W(q) w`: the body-rates top at `w_2 = ψ̇ sin θ` precesses at `ψ̇`.
+#[test]
+fn declared_speeds_in_simulate_columns() {
+    let w2 = 2.0 * 0.7f64.sin();
+    let o = eom(&[
+        "simulate",
+        "models/heavy_top_body_rates.toml",
+        "--initial",
+        "theta=0.7",
+        "--initial",
+        &format!("w_2={w2}"),
+        "--t-end",
+        "0.01",
+        "--samples",
+        "2",
+        "--column",
+        "pd=dot(psi)",
+        "--column",
+        "pd2=psi_dot",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,psi,theta,phi,w_1,w_2,w_3,pd,pd2"));
+    let row: Vec<f64> = lines.next().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    assert!((row[7] - 2.0).abs() < 1e-12 && (row[8] - 2.0).abs() < 1e-12, "{row:?}");
+}
+
 #[test]
 fn derive_by_kane_and_by_every_method() {
     let o = eom(&["derive", "models/wheel_rod_motor.toml", "--method", "kane"]);

@@ -245,6 +245,16 @@ fn a_spatial_model_derives_and_simulates() {
     assert!(a["plot"].as_str().unwrap().contains("q_2"));
     assert!(a["animation"].as_str().unwrap().contains("animations draw planar models"));
     assert!(a["final"]["q_2"].as_f64().unwrap().is_finite(), "{}", a["final"]);
+    // Its joints give the Newton–Euler tab its free bodies in space, equal to the others.
+    let r = json!({"name": "rrr_arm.toml", "text": model("rrr_arm.toml")});
+    let d = post(s.port, "/api/derive", &r, "a").json();
+    assert_eq!(d["ok"], true, "{d}");
+    let ids: Vec<&str> =
+        d["methods"].as_array().unwrap().iter().map(|m| m["id"].as_str().unwrap()).collect();
+    assert_eq!(ids, ["lagrange", "newton", "kane"]);
+    assert!(d["verdicts"].as_array().unwrap().iter().all(|v| v["equal"] == true), "{d}");
+    let html = d["methods"][1]["html"].as_str().unwrap();
+    assert!(html.contains("Free-body equations") && html.contains("shoulder"), "{html}");
 }
 
 #[test]

@@ -59,7 +59,7 @@ pub fn newton(system: &System) -> Result<Equations, MechError> {
 pub const CANONICAL_BUDGET: u64 = 600_000;
 
 /// Products of terms Cramer's rule may take for the reactions (within
-/// [`CANONICAL_BUDGET`]); past it they stay in terms of `q̈`, as above [`CRAMER_MAX`]
+/// Newton–Euler's canonical budget); past it they stay in terms of `q̈`, as above [`CRAMER_MAX`]
 /// coordinates.
 pub const CRAMER_BUDGET: u64 = 200_000;
 
