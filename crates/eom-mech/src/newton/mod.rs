@@ -58,10 +58,11 @@ pub fn newton(system: &System) -> Result<Equations, MechError> {
 /// passes it at 9 links.
 pub const CANONICAL_BUDGET: u64 = 600_000;
 
-/// Products of terms Cramer's rule may take for the reactions (within
-/// Newton–Euler's canonical budget); past it they stay in terms of `q̈`, as above [`CRAMER_MAX`]
-/// coordinates.
-pub const CRAMER_BUDGET: u64 = 200_000;
+/// Products of terms Cramer's rule may take for the reactions (within Newton–Euler's
+/// canonical budget); past it they stay in terms of `q̈`, as above [`CRAMER_MAX`]
+/// coordinates. The paper's models take 200, the heavy top 3 231; the three-joint arm
+/// would take far more, and its reactions would fill pages.
+pub const CRAMER_BUDGET: u64 = 20_000;
 
 type Derived = (NewtonTerms, project::Projected, crate::skeleton::Energies);
 
