@@ -308,3 +308,35 @@ fn a_matrix_frame_a_tensor_and_a_force_in_a_frame() {
     let q: Vec<String> = la.generalized_forces.iter().map(|&f| ex.to_text(f)).collect();
     assert_eq!(q, ["0", "F*l"]);
 }
+
+/// A torque as a 3-vector is the torques about the axes: the arm's shoulder motor as
+/// `[0, T_2, 0]` in its frame, and the waist motor's vertical torque written in the upper
+/// arm's frame, `T_1 e_z(L1) = T_1 (−sin q_2, 0, cos q_2)` in L2, give the arm's equations.
+#[test]
+fn a_torque_vector_is_its_components_about_the_axes() {
+    let base = std::fs::read_to_string(eom_tests::model_path("rrr_arm")).unwrap();
+    let replace = |text: &str, from: &str, to: &str| {
+        assert!(text.contains(from), "{from}");
+        text.replacen(from, to, 1)
+    };
+    let vectors =
+        replace(&base, "torque = \"T_2\"\naxis = \"y\"", "torque = [\"0\", \"T_2\", \"0\"]");
+    let vectors = replace(
+        &vectors,
+        "torque = \"T_1\"\naxis = \"z\"",
+        "torque = [\"-T_1*sin(q_2)\", \"0\", \"T_1*cos(q_2)\"]\nframe = \"L2\"",
+    );
+    let a = eom_model::load_file(&eom_tests::model_path("rrr_arm")).unwrap();
+    let b = eom_model::load_str(&vectors, "vectors.toml").unwrap_or_else(|e| panic!("{e}"));
+    let (la, lb) = (lagrange(&a).unwrap(), lagrange(&b).unwrap());
+    let agreement = compare(&la, &lb);
+    assert!(agreement.equal && agreement.method == eom_sym::Method::Canonical, "{agreement:?}");
+    let ex = &lb.system.exprs;
+    let q: Vec<String> = lb.generalized_forces.iter().map(|&f| ex.to_text(f)).collect();
+    assert_eq!(q, ["T_1", "T_2", "T_3"]);
+    // Written back, the waist's torque stays one vector.
+    let text = eom_model::to_toml(&b, "");
+    assert!(text.contains("torque = [\"-T_1*sin(q_2)\", \"0\", \"T_1*cos(q_2)\"]"), "{text}");
+    let again = eom_model::load_str(&text, "again.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert!(compare(&lb, &lagrange(&again).unwrap()).equal);
+}

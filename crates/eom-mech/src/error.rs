@@ -90,6 +90,18 @@ pub enum MechError {
         /// The coordinate whose equation it is, if one.
         coordinate: Option<usize>,
     },
+    /// A spatial joint that transmits moments on a point mass, which takes none.
+    #[error(
+        "the {kind} joint `{joint}` transmits moments, but `{body}` is a point mass (no frame) and takes none: join it by a `spherical` joint or a `rod`, or give it a frame"
+    )]
+    JointMoment {
+        /// The joint.
+        joint: String,
+        /// Its kind.
+        kind: String,
+        /// The point mass.
+        body: String,
+    },
     /// A spatial joint whose kind needs an axis has none.
     #[error("the {kind} joint `{joint}` needs an `axis`: the axis of its frame it {}", if kind == "rod" { "lies along" } else { "turns about" })]
     JointAxis {

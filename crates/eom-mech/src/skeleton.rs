@@ -151,8 +151,9 @@ impl Skeleton {
         let (mut kinetic, mut dissipation, mut derivation) =
             (energies.kinetic, energies.dissipation, derivation);
         if !self.sys.speeds.is_empty() {
-            // In the declared speeds (`crate::speeds`).
+            // In the declared speeds (`crate::speeds`), within a bound of its own.
             let form = self.form;
+            let outer = self.sys.exprs.set_budget(Some(crate::speeds::SPEEDS_BUDGET));
             let declared =
                 (self.sys.speeds.iter().map(|s| s.symbol).collect(), self.sys.kinematics.clone());
             let change =
@@ -166,13 +167,26 @@ impl Skeleton {
             self.form = form;
             let ex = &mut self.sys.exprs;
             kinetic = change.of(ex, working?.kinetic);
-            forcing = change.equations(ex, &mass_matrix, &forcing).1;
+            forcing = change.forcing(ex, &mass_matrix, &forcing);
             mass_matrix = change.hessian(ex, kinetic);
             let q: Vec<Id> = generalized_forces.iter().map(|&g| change.of(ex, g)).collect();
             generalized_forces = change.rows(ex, &q);
             dissipation = change.of(ex, dissipation);
             change.derivation(ex, &mut derivation);
             self.state = change.state;
+            let over = ex.over_budget();
+            ex.restore_budget(outer);
+            if over {
+                return Err(MechError::TooLarge {
+                    method: "the change to the declared speeds".into(),
+                    what: "the equations written in the speeds, `Wᵀ (F − M Ẇ w)`".into(),
+                    budget: crate::speeds::SPEEDS_BUDGET,
+                    hint: "declare fewer speeds, or derive in the coordinates' rates (remove \
+                           [[speeds]] and the rates)"
+                        .into(),
+                    at: None,
+                });
+            }
         }
         let inputs: Vec<Symbol> = self.sys.inputs.iter().map(|u| u.symbol).collect();
         let form = self.form;

@@ -121,8 +121,15 @@ impl System {
         if taken.into_iter().any(|n| *n == joint.name) {
             return Err(MechError::Duplicate { name: joint.name });
         }
+        let moments = joint.parts().iter().any(|p| matches!(p, ReactionPart::Moment(_)));
         for b in joint.bodies.iter().flatten() {
-            self.solid(b)?;
+            if self.solid(b)?.frame.is_none() && moments {
+                return Err(MechError::JointMoment {
+                    joint: joint.name.clone(),
+                    kind: joint.kind.name().into(),
+                    body: b.clone(),
+                });
+            }
         }
         if joint.bodies[0] == joint.bodies[1] {
             return Err(MechError::JointSameBody {

@@ -9,8 +9,11 @@
 //! ```
 //!
 //! row `k` the virtual power of the speed `u_k` instead of `q̇ᵢ`: Kane's equations in those
-//! speeds, whose partial velocities are `∂v/∂u_k = Σᵢ ∂v/∂q̇ᵢ Wᵢₖ`. The energies and the
-//! reactions are written in `q` and `u` the same way.
+//! speeds, whose partial velocities are `∂v/∂u_k = Σᵢ ∂v/∂q̇ᵢ Wᵢₖ`. `M = Wᵀ M W` is taken
+//! as the Hessian of `K` in the speeds, `K` from the working velocities with `q̇ = W u`
+//! substituted (which the canonical form then simplifies). The energies and the reactions
+//! are written in `q` and `u` the same way, within a bound of their own
+//! ([`SPEEDS_BUDGET`]).
 
 use std::collections::HashMap;
 
@@ -18,6 +21,9 @@ use eom_sym::{Exprs, Id, Symbol, SymbolKind};
 
 use crate::equations::{Derivation, Form};
 use crate::{MechError, State, System};
+
+/// Products of terms the change to declared speeds may take in canonical form.
+pub const SPEEDS_BUDGET: u64 = 600_000;
 
 /// Checks the kinematic equations `q̇ᵢ = rates[i]` of the declared speeds: one per
 /// coordinate, as many speeds as coordinates, each free of velocities and inputs and
@@ -136,8 +142,11 @@ fn matrix(ex: &mut Exprs, rates: &[Id], speeds: &[Symbol], form: Form) -> Vec<Ve
 /// pivoting (relative to its largest entry).
 fn invertible(a: &mut [Vec<f64>]) -> bool {
     let n = a.len();
+    if !a.iter().flatten().all(|x| x.is_finite()) {
+        return false;
+    }
     let scale = a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
-    if !(scale.is_finite() && scale > 0.0) {
+    if scale <= 0.0 {
         return false;
     }
     for k in 0..n {
@@ -264,45 +273,31 @@ impl InSpeeds {
             .collect()
     }
 
-    /// `Wᵀ M W` and `Wᵀ (F − M Ẇ u)` from `M` and `F` in the coordinates' rates.
-    pub(crate) fn equations(
+    /// `Wᵀ (F − M Ẇ u)` from `M` and `F` in the coordinates' rates.
+    pub(crate) fn forcing(
         &self,
         ex: &mut Exprs,
         mass_matrix: &[Vec<Id>],
         forcing: &[Id],
-    ) -> (Vec<Vec<Id>>, Vec<Id>) {
-        let n = forcing.len();
-        let m: Vec<Vec<Id>> =
-            mass_matrix.iter().map(|row| row.iter().map(|&e| self.of(ex, e)).collect()).collect();
-        // M W, by columns of W.
-        let mw: Vec<Vec<Id>> = (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|l| {
-                        let parts: Vec<Id> =
-                            (0..n).map(|j| ex.mul2(m[i][j], self.w[j][l])).collect();
-                        ex.add(&parts)
+    ) -> Vec<Id> {
+        let rhs: Vec<Id> = mass_matrix
+            .iter()
+            .zip(forcing)
+            .map(|(row, &f)| {
+                let f = self.of(ex, f);
+                let parts: Vec<Id> = row
+                    .iter()
+                    .zip(&self.bias)
+                    .map(|(&m, &b)| {
+                        let m = self.of(ex, m);
+                        ex.mul2(m, b)
                     })
-                    .collect()
-            })
-            .collect();
-        let mass: Vec<Vec<Id>> = (0..n)
-            .map(|l| {
-                let column: Vec<Id> = (0..n).map(|i| mw[i][l]).collect();
-                self.rows(ex, &column)
-            })
-            .collect();
-        // Rows of `rows` are the speeds: transpose into M_u[k][l].
-        let mass: Vec<Vec<Id>> = (0..n).map(|k| (0..n).map(|l| mass[l][k]).collect()).collect();
-        let rhs: Vec<Id> = (0..n)
-            .map(|i| {
-                let f = self.of(ex, forcing[i]);
-                let parts: Vec<Id> = (0..n).map(|j| ex.mul2(m[i][j], self.bias[j])).collect();
+                    .collect();
                 let mb = ex.add(&parts);
                 ex.sub(f, mb)
             })
             .collect();
-        (mass, self.rows(ex, &rhs))
+        self.rows(ex, &rhs)
     }
 
     /// A derivation's reactions (and what rolling needs of friction) in `q`, `u` and `u̇`.

@@ -125,7 +125,7 @@ pub(crate) struct RawLoad {
     pub description: Option<Text>,
     pub on: Option<Text>,
     pub reaction: Option<Text>,
-    pub torque: Option<Text>,
+    pub torque: Option<Spanned<Scalar3>>,
     pub radius: Option<Text>,
     pub force: Option<Spanned<Vec<Text>>>,
     pub point: Option<Spanned<Vec<Text>>>,
@@ -185,4 +185,40 @@ pub(crate) struct RawShape {
     pub size: Option<Spanned<Vec<Text>>>,
     pub angle: Option<Text>,
     pub at: Option<Spanned<Vec<Text>>>,
+}
+
+/// A value that is one expression or a vector of them (a torque: about an axis, or a
+/// 3-vector in space), each element with its span.
+#[derive(Debug)]
+pub(crate) enum Scalar3 {
+    /// One expression (its span is the value's).
+    One(String),
+    /// A vector of expressions.
+    Many(Vec<Text>),
+}
+
+impl<'de> Deserialize<'de> for Scalar3 {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Scalar3, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = Scalar3;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an expression string, or an array of them")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Scalar3, E> {
+                Ok(Scalar3::One(v.to_string()))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut a: A,
+            ) -> Result<Scalar3, A::Error> {
+                let mut items = Vec::new();
+                while let Some(t) = a.next_element::<Text>()? {
+                    items.push(t);
+                }
+                Ok(Scalar3::Many(items))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }

@@ -118,20 +118,27 @@ pub fn to_toml(sys: &System, header: &str) -> String {
     for l in &sys.loads {
         // A torque 3-vector is written as one torque about each axis it has.
         if let LoadKind::SpatialTorque { on, torque, frame, reaction } = &l.kind {
-            for (k, &t) in torque.iter().enumerate() {
-                if ex.is_zero(t) {
-                    continue;
-                }
-                let _ = writeln!(out, "\n[[loads]]\ntype = \"torque\"");
-                optional(&mut out, "name", &l.name);
-                let _ = writeln!(out, "on = {}\ntorque = {}", quote(on), expr(t));
-                let _ = writeln!(out, "axis = {}", quote(["x", "y", "z"][k]));
-                let _ = writeln!(out, "frame = {}", quote(frame.as_deref().unwrap_or("ground")));
-                if let Some(r) = reaction {
-                    let _ = writeln!(out, "reaction = {}", quote(r));
-                }
-                optional(&mut out, "description", &l.description);
+            let nonzero: Vec<usize> = (0..3).filter(|&k| !ex.is_zero(torque[k])).collect();
+            if nonzero.is_empty() {
+                continue;
             }
+            let _ = writeln!(out, "\n[[loads]]\ntype = \"torque\"");
+            optional(&mut out, "name", &l.name);
+            // About one axis as it is usually written; else the vector.
+            match nonzero[..] {
+                [k] => {
+                    let _ = writeln!(out, "on = {}\ntorque = {}", quote(on), expr(torque[k]));
+                    let _ = writeln!(out, "axis = {}", quote(["x", "y", "z"][k]));
+                }
+                _ => {
+                    let _ = writeln!(out, "on = {}\ntorque = {}", quote(on), vector3(*torque));
+                }
+            }
+            let _ = writeln!(out, "frame = {}", quote(frame.as_deref().unwrap_or("ground")));
+            if let Some(r) = reaction {
+                let _ = writeln!(out, "reaction = {}", quote(r));
+            }
+            optional(&mut out, "description", &l.description);
             continue;
         }
         let kind = match &l.kind {

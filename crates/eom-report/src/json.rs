@@ -45,7 +45,14 @@ pub fn json(eq: &Equations) -> Value {
         for f in &nt.friction {
             friction.insert(f.contact.clone(), s(f.ratio));
         }
-        let vars = if nt.determinant.is_some() { "q, dot(q), u" } else { "q, dot(q), ddot(q), u" };
+        // With declared speeds `w` the reactions are in them (and their rates).
+        let speeds = !eq.system.speeds.is_empty();
+        let vars = match (nt.determinant.is_some(), speeds) {
+            (true, false) => "q, dot(q), u",
+            (false, false) => "q, dot(q), ddot(q), u",
+            (true, true) => "q, w, u",
+            (false, true) => "q, w, dot(w), u",
+        };
         out["reactions"] = Value::Object(reactions);
         out["reactions_of"] = Value::String(vars.to_string());
         out["friction"] = Value::Object(friction);

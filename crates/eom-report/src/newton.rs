@@ -410,7 +410,7 @@ fn reactions_section(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
             let speeds = if eq.system.speeds.is_empty() {
                 "$\\dot q$"
             } else {
-                "the declared speeds $w$ (with $\\dot q = W w$)"
+                "the declared speeds $w$ (with $\\dot q = W w$; $M$ here is the mass matrix in $\\dot q$)"
             };
             d.para(format!("With $\\ddot q = M^{{-1}} F$ by Cramer's rule, each reaction as a function of $q$, {speeds} and $u$, over the determinant $D = \\det M > 0$:"));
             lines.push(format!("D &= {}", tex(ex, det)));
@@ -525,7 +525,9 @@ pub(crate) fn text_extra(eq: &Equations) -> String {
     let ex = &eq.system.exprs;
     let mut out = String::new();
     let Some(nt) = eq.newton_terms() else { return out };
-    if nt.determinant.is_some() {
+    if nt.determinant.is_some() && !eq.system.speeds.is_empty() {
+        out.push_str("# reactions, in terms of q, the declared speeds w, u\n");
+    } else if nt.determinant.is_some() {
         out.push_str("# reactions, in terms of q, dot(q), u\n");
     } else if eq.state.n_coordinates() > eom_mech::CRAMER_MAX {
         out.push_str(&format!(

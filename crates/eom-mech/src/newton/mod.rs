@@ -148,6 +148,11 @@ fn derive(s: &mut Skeleton, system: &System) -> Result<Derived, MechError> {
     let mut reactions =
         reactions::solved(ex, &unknowns, &elimination.values, cramer.as_ref(), &qdd);
     let over = ex.over_budget();
+    if over {
+        // The attempt is dropped; its work, bounded by its own limit, is not charged on
+        // (a charge past that limit could spend the outer bound after the fact).
+        ex.set_budget(None);
+    }
     ex.restore_budget(outer);
     if over && cramer.is_some() {
         cramer = None;

@@ -9,7 +9,7 @@ use super::kinds::{Kind, keys, kinds};
 use super::{Loader, text};
 use crate::diag::Diagnostic;
 use crate::names::nearest;
-use crate::raw::{RawLoad, Text};
+use crate::raw::{RawLoad, Scalar3, Text};
 use crate::units::Dim;
 
 keys![
@@ -219,6 +219,20 @@ fn force(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
     Some(LoadKind::Force { force, point, on })
 }
 
+/// One expression of a `torque` key: a vector there is a diagnostic (`what` it is for).
+fn one(me: &mut Loader<'_>, v: &Spanned<Scalar3>, what: &str) -> Option<Text> {
+    match v.get_ref() {
+        Scalar3::One(s) => Some(Spanned::new(v.span(), s.clone())),
+        Scalar3::Many(_) => {
+            me.diags.push(
+                Diagnostic::new(format!("{what} is one expression here, not a vector"), v.span())
+                    .help("a torque is a vector only in a spatial model (`torque = [\"τ_x\", \"τ_y\", \"τ_z\"]`); here give its value, e.g. `torque = \"T\"`"),
+            );
+            None
+        }
+    }
+}
+
 /// A torque on a body; with `reaction`, the opposite torque on that body (a motor's stator).
 fn torque(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
     if !me.spatial && !planar_keys(me, table) {
@@ -227,11 +241,51 @@ fn torque(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
     let l = table.get_ref();
     let on = me.load_body(given(&l.on), Some(LoadType::Torque));
     let reaction = l.reaction.as_ref().map(|t| (me.load_body(t, Some(LoadType::Torque)), t));
-    let torque_t = given(&l.torque);
+    let value = given(&l.torque);
+    if me.spatial
+        && let Scalar3::Many(items) = value.get_ref()
+    {
+        return spatial_torque_vector(me, table, (on, reaction), value.span(), items);
+    }
+    let torque_t = &one(me, value, "the torque")?;
     let torque = me.expr(torque_t);
     let (Some(on), Some(torque)) = (on, torque) else { return None };
     me.expect_dim(torque, Dim::ENERGY, torque_t, "the torque");
-    let reaction = match reaction {
+    let reaction = stator(me, &on, reaction)?;
+    if !me.spatial {
+        return Some(LoadKind::Torque { on, torque, reaction });
+    }
+    // In space: the torque `torque` about `axis` of `frame` (the driven body's frame when
+    // not given), e.g. a joint motor about the joint's axis.
+    let Some(axis_t) = &l.axis else {
+        me.diags.push(
+            Diagnostic::new("a torque in a spatial model needs an `axis`", table.span())
+                .help("add `axis = \"x\"`, `\"y\"` or `\"z\"`: the torque acts about that axis of `frame` (by default the frame of the body it drives); or give it as a vector in `frame`, `torque = [\"τ_x\", \"τ_y\", \"τ_z\"]`"),
+        );
+        return None;
+    };
+    let Some(axis) = eom_mech::Axis3::parse(axis_t.get_ref()) else {
+        me.diags.push(
+            Diagnostic::new(format!("`{}` is not an axis", axis_t.get_ref()), axis_t.span())
+                .help("a torque acts about the axis `x`, `y` or `z` of its frame"),
+        );
+        return None;
+    };
+    let frame = torque_frame(me, l, &on)?;
+    let zero = me.sys.exprs.zero();
+    let mut vector = [zero; 3];
+    vector[axis.index()] = torque;
+    Some(LoadKind::SpatialTorque { on, torque: vector, frame, reaction })
+}
+
+/// The body a torque's reaction acts on (`None`: none); `None` outside when there is an
+/// error (reported): the reaction on the driven body itself.
+fn stator(
+    me: &mut Loader<'_>,
+    on: &str,
+    reaction: Option<(Option<String>, &Text)>,
+) -> Option<Option<String>> {
+    match reaction {
         Some((Some(r), t)) if r == on => {
             me.diags.push(
                 Diagnostic::new(
@@ -243,38 +297,46 @@ fn torque(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
                          stator's",
                 ),
             );
-            return None;
+            None
         }
-        Some((Some(r), _)) => Some(r),
-        Some((None, _)) => return None,
-        None => None,
-    };
-    if !me.spatial {
-        return Some(LoadKind::Torque { on, torque, reaction });
+        Some((Some(r), _)) => Some(Some(r)),
+        Some((None, _)) => None,
+        None => Some(None),
     }
-    // In space: the torque `torque` about `axis` of `frame` (the driven body's frame when
-    // not given), e.g. a joint motor about the joint's axis.
-    let Some(axis_t) = &l.axis else {
-        me.diags.push(
-            Diagnostic::new("a torque in a spatial model needs an `axis`", table.span())
-                .help("add `axis = \"x\"`, `\"y\"` or `\"z\"`: the torque acts about that axis of `frame` (by default the frame of the body it drives)"),
-        );
-        return None;
-    };
-    let Some(axis) = eom_mech::Axis3::parse(axis_t.get_ref()) else {
-        me.diags.push(
-            Diagnostic::new(format!("`{}` is not an axis", axis_t.get_ref()), axis_t.span())
-                .help("a torque acts about the axis `x`, `y` or `z` of its frame"),
-        );
-        return None;
-    };
-    let frame = match &l.frame {
+}
+
+/// The frame a spatial torque's components are in: `frame`, else the driven body's.
+fn torque_frame(me: &mut Loader<'_>, l: &RawLoad, on: &str) -> Option<Option<String>> {
+    Some(match &l.frame {
         Some(t) => Some(me.frame_named(t)?).filter(|f| f != super::space::GROUND),
         None => me.sys.solids.iter().find(|b| b.name == on).and_then(|b| b.frame.clone()),
-    };
-    let zero = me.sys.exprs.zero();
-    let mut vector = [zero; 3];
-    vector[axis.index()] = torque;
+    })
+}
+
+/// A torque 3-vector in space, `torque = ["τ_x", "τ_y", "τ_z"]` in `frame` (the driven
+/// body's when not given).
+fn spatial_torque_vector(
+    me: &mut Loader<'_>,
+    table: &Spanned<RawLoad>,
+    (on, reaction): (Option<String>, Option<(Option<String>, &Text)>),
+    span: std::ops::Range<usize>,
+    items: &[Text],
+) -> Option<LoadKind> {
+    let l = table.get_ref();
+    if let Some(axis) = &l.axis {
+        me.diags.push(Diagnostic::new("a torque vector takes no `axis`", axis.span()).help(
+            "give the torque's three components in `frame`, or one value `torque = \"T\"` \
+                 about `axis`",
+        ));
+        return None;
+    }
+    let vector = me.vector3(&Spanned::new(span, items.to_vec()), "a torque")?;
+    for (e, t) in vector.iter().zip(items) {
+        me.expect_dim(*e, Dim::ENERGY, t, "the torque");
+    }
+    let on = on?;
+    let reaction = stator(me, &on, reaction)?;
+    let frame = torque_frame(me, l, &on)?;
     Some(LoadKind::SpatialTorque { on, torque: vector, frame, reaction })
 }
 
@@ -331,7 +393,8 @@ fn couple(me: &mut Loader<'_>, table: &Spanned<RawLoad>) -> Option<LoadKind> {
         return None;
     }
     let on = me.load_body(given(&l.on), Some(LoadType::Couple));
-    let (torque_t, radius_t) = (given(&l.torque), given(&l.radius));
+    let torque_t = &one(me, given(&l.torque), "the torque of a couple")?;
+    let radius_t = given(&l.radius);
     let torque = me.expr(torque_t);
     let radius = me.expr(radius_t);
     let (Some(on), Some(torque)) = (on, torque) else { return None };

@@ -75,6 +75,17 @@ impl Loader<'_> {
         }
         for s in &raw.speeds {
             let s = s.get_ref();
+            // `phi_dot` names the rate of `phi` on the command line and in the CSV (declared
+            // all the same, so that its uses are not reported again).
+            if s.name.get_ref().ends_with("_dot") || s.name.get_ref().ends_with("_ddot") {
+                self.diags.push(
+                    Diagnostic::new(
+                        format!("a speed may not be named `{}`", s.name.get_ref()),
+                        s.name.span(),
+                    )
+                    .help("`<coordinate>_dot` names a coordinate's rate (in `--initial`, `--at`, `--column` and the CSV): choose another name, e.g. `w_1`"),
+                );
+            }
             self.quantity(
                 (&s.name, s.unit.as_ref(), &s.description),
                 Declared::Speed,
