@@ -100,3 +100,50 @@ fn declared_speeds_round_trip_through_the_writer() {
     assert!(compare(&a, &b).equal);
     assert_eq!(texts(&a, &a.state.kinematic), texts(&b, &b.state.kinematic));
 }
+
+/// Declared speeds whose kinematic equations are singular at `q = 0` (here `θ̇ = w sin θ`)
+/// make `M = Wᵀ M W` singular there, by the choice of speeds: `M` is checked positive
+/// definite at seeded configurations instead, as for spatial models, and the pendulum
+/// derives.
+#[test]
+fn speeds_singular_at_zero_are_checked_elsewhere() {
+    let text = r#"
+name = "pendulum_in_w"
+gravity = ["0", "-g"]
+
+[[parameters]]
+name = "m"
+value = 1.0
+unit = "kg"
+
+[[parameters]]
+name = "l"
+value = 1.0
+unit = "m"
+
+[[parameters]]
+name = "g"
+value = 9.81
+unit = "m/s^2"
+
+[[coordinates]]
+name = "theta"
+unit = "rad"
+rate = "w*sin(theta)"
+
+[[speeds]]
+name = "w"
+unit = "rad/s"
+
+[[bodies]]
+name = "bob"
+mass = "m"
+position = ["l*sin(theta)", "-l*cos(theta)"]
+"#;
+    let system = eom_model::load_str(text, "pendulum_in_w.toml").unwrap_or_else(|e| panic!("{e}"));
+    let eq = lagrange(&system).unwrap_or_else(|e| panic!("{e}"));
+    let ex = &eq.system.exprs;
+    // K = ½ m l² θ̇² = ½ m l² sin²θ w².
+    let k = ex.to_text(eq.kinetic_energy);
+    assert!(k.contains("w^2") && k.contains("l^2*m"), "{k}");
+}

@@ -28,8 +28,9 @@ pub(crate) fn check(eq: &Equations) -> Result<(), MechError> {
     // Angles of a sequence of rotations are singular where two axes line up (z–x–z Euler
     // angles at θ = 0, a gimbal lock): `M` is singular there by the choice of coordinates,
     // not by the model. A spatial model is checked at the seeded configurations only,
-    // where the chance of landing on such a set is nil.
-    let first = usize::from(eq.system.is_spatial());
+    // where the chance of landing on such a set is nil; so is one with declared speeds,
+    // whose `M = Wᵀ M W` is singular wherever its kinematic equations are.
+    let first = usize::from(eq.system.is_spatial() || !eq.system.speeds.is_empty());
     for sample in first..SAMPLES {
         let values: Vec<f64> = coords
             .iter()
