@@ -7,13 +7,8 @@
 use eom_mech::{Equations, Method, newton};
 use eom_sym::Symbol;
 
-/// Evaluates the reaction `name` at `q`, `q̇`, `q̈` and the inputs `u`, parameters at
-/// their values: from `value` (Cramer's rule, without `q̈`) when `cramer`, else from the
-/// elimination in terms of `q̈`.
-fn reaction(eq: &Equations, name: &str, state: [&[f64]; 4], cramer: bool) -> f64 {
-    let [q, qd, qdd, u] = state;
-    let r = eq.reactions().iter().find(|r| r.name == name).unwrap_or_else(|| panic!("{name}"));
-    let e = if cramer { r.value.expect("Cramer's rule applied") } else { r.in_accelerations };
+/// `e` evaluated at `q`, `q̇`, `q̈` and the inputs `u`, parameters at their values.
+fn eval(eq: &Equations, e: eom_sym::Id, [q, qd, qdd, u]: [&[f64]; 4]) -> f64 {
     let s = &eq.state;
     let inputs = eq.inputs();
     let at = |x: Symbol| -> Option<f64> {
@@ -27,6 +22,14 @@ fn reaction(eq: &Equations, name: &str, state: [&[f64]; 4], cramer: bool) -> f64
             })
     };
     eq.system.exprs.eval(e, &at).unwrap()
+}
+
+/// Evaluates the reaction `name` at `q`, `q̇`, `q̈` and the inputs `u`: from `value`
+/// (Cramer's rule, without `q̈`) when `cramer`, else from the elimination in terms of `q̈`.
+fn reaction(eq: &Equations, name: &str, state: [&[f64]; 4], cramer: bool) -> f64 {
+    let r = eq.reactions().iter().find(|r| r.name == name).unwrap_or_else(|| panic!("{name}"));
+    let e = if cramer { r.value.expect("Cramer's rule applied") } else { r.in_accelerations };
+    eval(eq, e, state)
 }
 
 fn parameter(eq: &Equations, name: &str) -> f64 {
@@ -92,21 +95,7 @@ fn the_static_arm_rests_on_its_waist() {
     for q in [[0.3, 0.5, -0.8], [-2.0, -0.4, 1.9], [1.0, 1.2, 0.3]] {
         // The torques that hold it: M·0 = F(q, 0, u), F linear in u with Q = u.
         let at = |u: &[f64]| -> Vec<f64> {
-            let s = &eq.state;
-            let value = |x: Symbol| {
-                let find = |l: &[Symbol], v: &[f64]| l.iter().position(|&y| y == x).map(|i| v[i]);
-                find(&s.coordinates, &q)
-                    .or_else(|| find(&s.speeds, &[0.0; 3]))
-                    .or_else(|| find(&eq.inputs(), u))
-                    .or_else(|| {
-                        eq.system
-                            .parameters
-                            .iter()
-                            .find(|p| p.quantity.symbol == x)
-                            .map(|p| p.value)
-                    })
-            };
-            eq.forcing.iter().map(|&f| eq.system.exprs.eval(f, &value).unwrap()).collect()
+            eq.forcing.iter().map(|&f| eval(&eq, f, [&q, &[0.0; 3], &[], u])).collect()
         };
         let hold: Vec<f64> = at(&[0.0; 3]).iter().map(|f| -f).collect();
         assert!(at(&hold).iter().all(|f| f.abs() < 1e-12));

@@ -100,7 +100,7 @@ pub(crate) fn cholesky_ok(m: &[Vec<f64>]) -> bool {
     true
 }
 
-fn next_unit(state: &mut u64) -> f64 {
+pub(crate) fn next_unit(state: &mut u64) -> f64 {
     *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
     let mut z = *state;
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);

@@ -140,16 +140,13 @@ impl Skeleton {
     /// pass (symmetric, positive definite, every coordinate moving some mass).
     pub(crate) fn finish(
         mut self,
-        mass_matrix: Vec<Vec<Id>>,
-        forcing: Vec<Id>,
-        generalized_forces: Vec<Id>,
+        mut mass_matrix: Vec<Vec<Id>>,
+        mut forcing: Vec<Id>,
+        mut generalized_forces: Vec<Id>,
         energies: Energies,
-        derivation: Derivation,
+        mut derivation: Derivation,
     ) -> Result<Equations, MechError> {
-        let (mut mass_matrix, mut forcing, mut generalized_forces) =
-            (mass_matrix, forcing, generalized_forces);
-        let (mut kinetic, mut dissipation, mut derivation) =
-            (energies.kinetic, energies.dissipation, derivation);
+        let (mut kinetic, mut dissipation) = (energies.kinetic, energies.dissipation);
         if !self.sys.speeds.is_empty() {
             // In the declared speeds (`crate::speeds`), within a bound of its own.
             let form = self.form;

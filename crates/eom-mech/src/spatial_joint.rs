@@ -112,6 +112,13 @@ impl SpatialJoint {
 }
 
 impl System {
+    /// Where the spatial joints' reactions start among [`System::reaction_components`]
+    /// (and the unknowns of Newton–Euler): after the joints' and the contacts'.
+    pub fn first_spatial_reaction(&self) -> usize {
+        self.joints.iter().map(|j| j.reactions.len()).sum::<usize>()
+            + self.contacts.iter().map(|c| c.reactions.len()).sum::<usize>()
+    }
+
     /// Adds a spatial joint. Its bodies must be spatial bodies (`None` is the ground, and
     /// not both), its frame must exist, it must have an axis if its kind needs one and one
     /// reaction per component, and their names must be new.
@@ -131,12 +138,7 @@ impl System {
                 });
             }
         }
-        if joint.bodies[0] == joint.bodies[1] {
-            return Err(MechError::JointSameBody {
-                joint: joint.name.clone(),
-                body: joint.bodies[0].clone().unwrap_or_else(|| "ground".to_string()),
-            });
-        }
+        crate::system::two_bodies(&joint.name, &joint.bodies)?;
         if let Some(f) = &joint.frame
             && !self.frames.iter().any(|x| &x.name == f)
         {

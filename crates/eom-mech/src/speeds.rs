@@ -60,14 +60,13 @@ pub(crate) fn check_kinematics(sys: &System, rates: &[Id]) -> Result<(), MechErr
         }
     }
     let w = matrix(&mut ex, rates, &speeds, Form::Working);
-    let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut seed: u64 = 0x00c0_ffee;
     let mut values: HashMap<Symbol, f64> = HashMap::new();
     for p in &sys.parameters {
         values.insert(p.quantity.symbol, p.value);
     }
     for c in &sys.coordinates {
-        seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        values.insert(c.symbol, -1.5 + 3.0 * ((seed >> 11) as f64 / (1u64 << 53) as f64));
+        values.insert(c.symbol, -1.5 + 3.0 * crate::check::next_unit(&mut seed));
     }
     let mut a = vec![vec![0.0; n]; n];
     for (i, row) in w.iter().enumerate() {

@@ -265,6 +265,17 @@ impl Joint {
     }
 }
 
+/// That a joint's two bodies (`None`: the ground) are two, not one body twice.
+pub(crate) fn two_bodies(joint: &str, bodies: &[Option<String>; 2]) -> Result<(), MechError> {
+    if bodies[0] == bodies[1] {
+        return Err(MechError::JointSameBody {
+            joint: joint.to_string(),
+            body: bodies[0].clone().unwrap_or_else(|| "ground".to_string()),
+        });
+    }
+    Ok(())
+}
+
 /// The default names of a joint's or contact's reaction components: `F_<name>_<axis>`.
 pub fn default_reactions<const N: usize>(name: &str, axes: [&str; N]) -> [ReactionComponent; N] {
     axes.map(|a| ReactionComponent { name: format!("F_{name}_{a}"), negated: false })
@@ -539,12 +550,7 @@ impl System {
         for b in joint.bodies.iter().flatten() {
             self.body(b)?;
         }
-        if joint.bodies[0] == joint.bodies[1] {
-            return Err(MechError::JointSameBody {
-                joint: joint.name.clone(),
-                body: joint.bodies[0].clone().unwrap_or_else(|| "ground".to_string()),
-            });
-        }
+        two_bodies(&joint.name, &joint.bodies)?;
         self.check_reaction_names(&joint.reactions)?;
         self.joints.push(joint);
         Ok(())

@@ -42,8 +42,7 @@ pub(crate) fn blocks(d: &mut Document, eq: &Equations, nt: &NewtonTerms) {
     let ex = &sys.exprs;
     d.heading("Joints");
     let reactions = eq.reactions();
-    let mut r =
-        reactions.len() - sys.spatial_joints.iter().map(|j| j.reactions.len()).sum::<usize>();
+    let mut r = sys.first_spatial_reaction();
     for j in &sys.spatial_joints {
         let name = |s: &Option<String>| s.clone().unwrap_or_else(|| "ground".to_string());
         let (first, second) = (name(&j.bodies[0]), name(&j.bodies[1]));

@@ -195,8 +195,7 @@ fn applied(
 /// The reactions of the joints: on the second body, their opposite on the first; the
 /// force at the joint's point, the moment about it, both along the axes of its frame.
 fn reactions(ex: &mut Exprs, system: &System, unknowns: &[Unknown], on: &mut On<'_>) {
-    let mut u =
-        unknowns.len() - system.spatial_joints.iter().map(|j| j.reactions.len()).sum::<usize>();
+    let mut u = system.first_spatial_reaction();
     for j in &system.spatial_joints {
         let zero = ex.zero();
         let (mut f, mut n) = ([zero; 3], [zero; 3]);
