@@ -645,15 +645,15 @@ fn newton_euler_past_its_bound_points_at_the_expression_that_weighs_most() {
 
 #[test]
 fn a_chain_large_as_a_whole_names_the_model_not_an_expression() {
-    // Ten links in relative angles pass Newton–Euler's bound with no expression large: no
-    // one place is to blame, and the error says so by naming the file alone.
+    // Twelve links in relative angles pass Newton–Euler's bound with no expression large:
+    // no one place is to blame, and the error says so by naming the file alone.
     use eom_mech::chain::{Angles, Base};
-    let text = eom_model::chain_file_in(10, Base::Cart, Angles::Relative).expect("a chain");
-    let err = eom_model::derive_str(&text, "chain10.toml", eom_mech::Method::Newton)
+    let text = eom_model::chain_file_in(12, Base::Cart, Angles::Relative).expect("a chain");
+    let err = eom_model::derive_str(&text, "chain12.toml", eom_mech::Method::Newton)
         .expect_err("past the bound");
     match &err {
         eom_model::DeriveError::Mech { path, source } => {
-            assert_eq!(path, "chain10.toml");
+            assert_eq!(path, "chain12.toml");
             assert!(matches!(**source, eom_mech::MechError::TooLarge { at: None, .. }), "{err}");
         }
         other => panic!("expected the model's error, got {other}"),

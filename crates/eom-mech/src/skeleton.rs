@@ -121,8 +121,15 @@ impl Skeleton {
     pub(crate) fn split(&mut self, residual: Id) -> (Vec<Id>, Id) {
         let form = self.form;
         let ex = &mut self.sys.exprs;
-        let zero = ex.zero();
         let rates = &self.state.speed_rates;
+        if form == Form::Canonical {
+            // A canonical residual's rows read off its terms, without a derivative per rate.
+            let mut memo = HashMap::new();
+            if let Some(split) = crate::inertial::split_row(ex, residual, &[], rates, &mut memo) {
+                return split;
+            }
+        }
+        let zero = ex.zero();
         let at_rest: HashMap<Id, Id> = rates.iter().map(|&s| (ex.sym(s), zero)).collect();
         let row = rates
             .iter()

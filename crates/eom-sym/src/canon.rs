@@ -32,7 +32,7 @@ const MAX_PRODUCT_TERMS: usize = 10_000;
 /// as numbers beyond 4096 bits stay unfolded (`number.rs`).
 const MAX_COEFFICIENT_BITS: usize = 8192;
 
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 enum Mode {
     /// Distribute products over sums only.
     Expand,
@@ -66,6 +66,13 @@ pub(crate) struct CanonCache {
     expand: HashMap<Id, Id, FxBuild>,
     canonical: HashMap<Id, Id, FxBuild>,
     trig: HashMap<(Func, Id), Id, FxBuild>,
+    /// Products of two terms in form, the smaller id first.
+    products: HashMap<(Id, Id, Mode), Id, FxBuild>,
+    /// Monomials with their sines and cosines in form.
+    reduced: HashMap<Id, Id, FxBuild>,
+    /// Monomials in form split into their trigonometric part and the rest (see
+    /// `Exprs::trig_split`).
+    split: HashMap<Id, Option<(Id, Id)>, FxBuild>,
     /// Whether an argument holds a function call (then its sine and cosine stay atoms).
     holds_call: HashMap<Id, bool, FxBuild>,
     /// Frequencies of arguments and arguments of frequencies.
@@ -276,6 +283,23 @@ impl Exprs {
     /// (`s^(3/2) · s^(3/2) = s³`); those are multiplied out too, so the result is a sum of
     /// monomials again. (The new sum is nested inside the old terms, so this terminates.)
     fn monomial_product(&mut self, x: Id, y: Id, mode: Mode) -> Id {
+        let key = if x <= y { (x, y, mode) } else { (y, x, mode) };
+        if let Some(&r) = self.canon_cache.products.get(&key) {
+            return r;
+        }
+        let r = self.monomial_product_new(x, y, mode);
+        if !self.over_budget() {
+            self.canon_cache.products.insert(key, r);
+        }
+        r
+    }
+
+    fn monomial_product_new(&mut self, x: Id, y: Id, mode: Mode) -> Id {
+        if mode == Mode::Canonical
+            && let Some(r) = self.split_product(x, y)
+        {
+            return r;
+        }
         let m = self.mul2(x, y);
         let factors: Vec<Id> = match self.node(m) {
             Node::Mul(fs) => fs.to_vec(),
@@ -301,6 +325,80 @@ impl Exprs {
             acc = self.expand_product(acc, f, mode);
         }
         acc
+    }
+
+    /// `x * y` for two terms in canonical form, by parts: the sines and cosines of the two
+    /// multiplied (and reduced) on their own, the rest multiplied as it is, then the two
+    /// multiplied out. The sines and cosines of one monomial recur in many (`m l² cos θ θ̇²`,
+    /// `Θ cos θ θ̇`), so their products are formed once each (`products` caches them), and
+    /// a product with a factor free of sines and cosines, whose trigonometric part is
+    /// already in form, does no reduction at all. The node is the one
+    /// [`Exprs::monomial_product`]'s general path builds (the form is unique). `None`
+    /// where that path must run: both factors purely trigonometric, or a factor it treats
+    /// apart (a sum, a sine or cosine of an argument that holds a function, a negative or
+    /// fractional power of one).
+    fn split_product(&mut self, x: Id, y: Id) -> Option<Id> {
+        let (px, tx) = self.trig_split(x)?;
+        let (py, ty) = self.trig_split(y)?;
+        let one = self.one();
+        if px == one && py == one {
+            return None;
+        }
+        let p = self.mul2(px, py);
+        let apart = |ex: &Exprs, f: Id| ex.is_expandable_sum(f) || ex.is_trig_base(f);
+        let apart = match self.node(p) {
+            Node::Mul(fs) => fs.iter().any(|&f| apart(self, f)),
+            _ => apart(self, p),
+        };
+        if apart {
+            return None;
+        }
+        if tx == one || ty == one {
+            // The other factor's sines and cosines are in form already.
+            let t = if tx == one { ty } else { tx };
+            return Some(self.mul2(p, t));
+        }
+        let t = self.monomial_product(tx, ty, Mode::Canonical);
+        Some(self.expand_product(p, t, Mode::Expand))
+    }
+
+    /// Whether a factor is a sine or cosine, or a power of one.
+    fn is_trig_base(&self, f: Id) -> bool {
+        let base = match *self.node(f) {
+            Node::Pow(b, _) => b,
+            _ => f,
+        };
+        matches!(self.node(base), Node::Call(Func::Sin | Func::Cos, _))
+    }
+
+    /// A monomial in form as `(rest, trigonometric part)`: its sines and cosines of angles
+    /// to positive powers (those [`Exprs::reduce`] writes as a Fourier series), and the
+    /// coefficient and other factors. `None` for a monomial with a factor the general path
+    /// treats apart (see [`Exprs::split_product`]). Memoized.
+    fn trig_split(&mut self, x: Id) -> Option<(Id, Id)> {
+        if let Some(&r) = self.canon_cache.split.get(&x) {
+            return r;
+        }
+        let factors: Vec<Id> = match self.node(x) {
+            Node::Mul(fs) => fs.to_vec(),
+            Node::Add(_) => return None,
+            _ => vec![x],
+        };
+        let (mut rest, mut trig) = (Vec::with_capacity(factors.len()), Vec::new());
+        let mut ok = true;
+        for f in factors {
+            match self.trig_factor(f) {
+                Some((_, a, _)) if !self.holds_call(a) => trig.push(f),
+                _ if self.is_trig_base(f) || self.is_expandable_sum(f) => {
+                    ok = false;
+                    break;
+                }
+                _ => rest.push(f),
+            }
+        }
+        let r = ok.then(|| (self.mul_sorted(&rest), self.mul_sorted(&trig)));
+        self.canon_cache.split.insert(x, r);
+        r
     }
 
     /// How many terms a factor that [`Exprs::is_expandable_sum`] accepts has multiplied out,
@@ -338,6 +436,17 @@ impl Exprs {
         if mode == Mode::Expand {
             return m;
         }
+        if let Some(&r) = self.canon_cache.reduced.get(&m) {
+            return r;
+        }
+        let r = self.reduce_new(m, mode);
+        if !self.over_budget() {
+            self.canon_cache.reduced.insert(m, r);
+        }
+        r
+    }
+
+    fn reduce_new(&mut self, m: Id, mode: Mode) -> Id {
         match self.node(m).clone() {
             Node::Add(ts) => {
                 let ts: Vec<Id> = ts.iter().map(|&t| self.reduce(t, mode)).collect();

@@ -74,6 +74,30 @@ impl Exprs {
         {
             return id;
         }
+        self.push_node(hash, node)
+    }
+
+    /// The sum or product of `ids` (already in canonical order), found without building
+    /// the node: most sums and products built are found, and building each would allocate
+    /// its list only to drop it.
+    pub(crate) fn intern_list(&mut self, kind: List, ids: &[Id]) -> Id {
+        let hash = hash_list(kind, ids);
+        let nodes = &self.nodes;
+        let same = |id: Id| match (&nodes[id.index()], kind) {
+            (Node::Add(ts), List::Add) | (Node::Mul(ts), List::Mul) => **ts == *ids,
+            _ => false,
+        };
+        if let Some(&(_, id)) = self.index.find(hash, |&(h, id)| h == hash && same(id)) {
+            return id;
+        }
+        let node = match kind {
+            List::Add => Node::Add(ids.into()),
+            List::Mul => Node::Mul(ids.into()),
+        };
+        self.push_node(hash, node)
+    }
+
+    fn push_node(&mut self, hash: u64, node: Node) -> Id {
         let id = Id(u32::try_from(self.nodes.len()).expect("more than 2^32 expression nodes"));
         self.nodes.push(node);
         // The table keeps each node's hash, so growing it never touches the nodes.
@@ -315,7 +339,7 @@ impl Exprs {
                     std::iter::once(m1).chain(fs).collect()
                 }
             };
-            return self.intern(Node::Mul(factors.into_boxed_slice()));
+            return self.intern_list(List::Mul, &factors);
         }
         let m1 = self.minus_one();
         self.mul(&[m1, a])
@@ -384,7 +408,7 @@ impl Exprs {
         match out.len() {
             0 => self.zero(),
             1 => out[0],
-            _ => self.intern(Node::Add(out.into_boxed_slice())),
+            _ => self.intern_list(List::Add, &out),
         }
     }
 
@@ -401,7 +425,7 @@ impl Exprs {
             1 => keep[0],
             _ => {
                 keep.sort_by(|&a, &b| self.cmp(a, b).then(a.cmp(&b)));
-                self.intern(Node::Add(keep.into_boxed_slice()))
+                self.intern_list(List::Add, &keep)
             }
         }
     }
@@ -477,7 +501,17 @@ impl Exprs {
 
     /// `a * b`.
     pub fn mul2(&mut self, a: Id, b: Id) -> Id {
-        self.merge_monomials(a, b).unwrap_or_else(|| self.mul(&[a, b]))
+        match self.merge_monomials(a, b) {
+            Some(r) => {
+                debug_assert_eq!(
+                    r,
+                    self.mul(&[a, b]),
+                    "merge_monomials builds the node mul builds"
+                );
+                r
+            }
+            None => self.mul(&[a, b]),
+        }
     }
 
     /// The product of factors taken in order from a canonical product, some left out (a
@@ -490,7 +524,7 @@ impl Exprs {
             [c, f] if self.as_num(*c).is_some() && matches!(self.node(*f), Node::Add(_)) => {
                 self.mul(factors)
             }
-            _ => self.intern(Node::Mul(factors.into())),
+            _ => self.intern_list(List::Mul, factors),
         };
         debug_assert_eq!(r, self.mul(factors), "mul_sorted of factors out of canonical order");
         r
@@ -537,7 +571,28 @@ impl Exprs {
                     out.push(fb[j]);
                     j += 1;
                 }
-                Ordering::Equal => return None,
+                Ordering::Equal => {
+                    // Powers of one symbol or sine, cosine, tangent or logarithm: the
+                    // exponents added, as `mul` collects them.
+                    let b = base(self, fa[i]);
+                    if !matches!(
+                        self.node(b),
+                        Node::Sym(_) | Node::Call(Func::Sin | Func::Cos | Func::Tan | Func::Ln, _)
+                    ) {
+                        return None;
+                    }
+                    let e = &self.exponent(fa[i]) + &self.exponent(fb[j]);
+                    let e = self.num(e);
+                    let p = self.pow(b, e);
+                    match self.node(p) {
+                        _ if p == self.one() => {}
+                        Node::Pow(pb, _) if *pb == b => out.push(p),
+                        _ if p == b => out.push(p),
+                        _ => return None,
+                    }
+                    i += 1;
+                    j += 1;
+                }
             }
         }
         out.extend_from_slice(&fa[i..]);
@@ -558,9 +613,18 @@ impl Exprs {
             out.insert(0, c);
         }
         Some(match out.len() {
+            0 => self.one(),
             1 => out[0],
-            _ => self.intern(Node::Mul(out.into_boxed_slice())),
+            _ => self.intern_list(List::Mul, &out),
         })
+    }
+
+    /// The numeric exponent of a factor that `merge_monomials` accepts (1 unless a power).
+    fn exponent(&self, f: Id) -> Rational {
+        match *self.node(f) {
+            Node::Pow(_, e) => self.as_num(e).cloned().unwrap_or_else(Rational::one),
+            _ => Rational::one(),
+        }
     }
 
     /// `a / b`.
@@ -664,7 +728,7 @@ impl Exprs {
             return match out.len() {
                 0 => self.one(),
                 1 => out[0],
-                _ => self.intern(Node::Mul(out.into_boxed_slice())),
+                _ => self.intern_list(List::Mul, &out),
             };
         };
         if out.is_empty() {
@@ -684,7 +748,7 @@ impl Exprs {
         let mut all = Vec::with_capacity(out.len() + 1);
         all.push(self.num(coef));
         all.extend(out);
-        self.intern(Node::Mul(all.into_boxed_slice()))
+        self.intern_list(List::Mul, &all)
     }
 
     /// Splits a factor into (base, exponent): `x^2` → (`x`, 2), `x` → (`x`, 1).
@@ -940,8 +1004,32 @@ impl Exprs {
 /// table, so the hash never shows in output.
 fn hash_node(node: &Node) -> u64 {
     use std::hash::{Hash, Hasher};
-    let mut h = FxHasher(0);
-    node.hash(&mut h);
+    match node {
+        Node::Add(ts) => hash_list(List::Add, ts),
+        Node::Mul(fs) => hash_list(List::Mul, fs),
+        _ => {
+            let mut h = FxHasher(0);
+            node.hash(&mut h);
+            h.finish()
+        }
+    }
+}
+
+/// Which list a sum or product node holds: see [`Exprs::intern_list`].
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub(crate) enum List {
+    Add,
+    Mul,
+}
+
+/// The hash of a sum's or product's node from its list, as [`hash_node`] gives it.
+fn hash_list(kind: List, ids: &[Id]) -> u64 {
+    use std::hash::Hasher;
+    let mut h = FxHasher(1 + kind as u64);
+    h.add(ids.len() as u64);
+    for id in ids {
+        h.add(u64::from(id.0));
+    }
     h.finish()
 }
 

@@ -237,7 +237,7 @@ impl Exprs {
                 {
                     return self.mul(&out);
                 }
-                self.intern(Node::Mul(out.into_boxed_slice()))
+                self.intern_list(crate::exprs::List::Mul, &out)
             }
         }
     }
