@@ -67,8 +67,8 @@ pub(crate) fn displayed(eq: &Equations) -> Cow<'_, Equations> {
     Cow::Owned(d)
 }
 
-/// `e` in canonical form if it is small multiplied out, else as it is if its text is
-/// small, else a stand-in symbol that names its size.
+/// `e` in canonical form if it is small multiplied out and its text is small, else as it
+/// is if its text is small, else a stand-in symbol that names its size.
 fn shown(ex: &mut Exprs, e: Id, memo: &mut HashMap<Id, Id>, left: &mut u64) -> Id {
     if let Some(&s) = memo.get(&e) {
         return s;
@@ -77,7 +77,9 @@ fn shown(ex: &mut Exprs, e: Id, memo: &mut HashMap<Id, Id>, left: &mut u64) -> I
     if *left > 0 && ex.expanded_size(&[e]) <= CANONICAL_TERMS {
         let outer = ex.set_budget(Some(CANONICAL_BUDGET.min(*left)));
         let c = ex.canonical(e);
-        if !ex.over_budget() {
+        // A canonical form too long to print gives way to the form as built, which may
+        // be short (a product of sums multiplied out).
+        if !ex.over_budget() && ex.tree_size_at_most(c, TEXT_NODES) {
             s = c;
         }
         *left = left.saturating_sub(ex.budget().map_or(0, |b| b.used));

@@ -220,10 +220,10 @@ impl Exprs {
     }
 
     /// The terms of a sum, or the expression itself as the only term.
-    fn terms(&self, e: Id) -> Vec<Id> {
+    fn terms(&self, e: Id) -> crate::exprs::Ids {
         match self.node(e) {
-            Node::Add(ts) => ts.to_vec(),
-            _ => vec![e],
+            Node::Add(ts) => crate::exprs::Ids::from_slice(ts),
+            _ => smallvec::smallvec![e],
         }
     }
 

@@ -6,6 +6,11 @@ use std::collections::HashMap;
 use crate::symbol::SymbolInfo;
 use crate::{Func, Id, Node, Rational, SymError, Symbol, SymbolKind};
 
+use smallvec::SmallVec;
+
+/// A short list of ids on the stack: the terms or factors a sum or product is built from.
+pub(crate) type Ids = SmallVec<[Id; 8]>;
+
 /// The store of all expressions and symbols of one problem.
 ///
 /// Nodes are hash-consed: building the same expression twice yields the same [`Id`].
@@ -359,17 +364,24 @@ impl Exprs {
 
     /// The sum of `terms`, flattened, with like terms collected and numbers folded.
     pub fn add(&mut self, terms: &[Id]) -> Id {
-        let mut constant = Rational::zero();
+        // The constant; `None` is 0 (most sums have none).
+        let mut constant: Option<Rational> = None;
+        let plus = |constant: &mut Option<Rational>, r: &Rational| {
+            *constant = Some(match constant.take() {
+                None => r.clone(),
+                Some(c) => &c + r,
+            });
+        };
         // The non-number terms; like terms (equal but for the coefficient) are collected
         // below without building their coefficient-free parts as nodes.
-        let mut split: Vec<Id> = Vec::with_capacity(terms.len());
+        let mut split: Ids = SmallVec::with_capacity(terms.len());
         for &t in terms {
             match self.node(t) {
-                Node::Num(r) => constant = &constant + r,
+                Node::Num(r) => plus(&mut constant, r),
                 Node::Add(ts) => {
                     for &u in ts.iter() {
                         match &self.nodes[u.index()] {
-                            Node::Num(r) => constant = &constant + r,
+                            Node::Num(r) => plus(&mut constant, r),
                             _ => split.push(u),
                         }
                     }
@@ -380,9 +392,9 @@ impl Exprs {
         if split.len() > 1 {
             split.sort_by(|&a, &b| self.cmp_rest(a, b));
         }
-        let mut out: Vec<Id> = Vec::with_capacity(split.len() + 1);
-        if !constant.is_zero() {
-            out.push(self.num(constant));
+        let mut out: Ids = SmallVec::with_capacity(split.len() + 1);
+        if let Some(c) = constant.filter(|c| !c.is_zero()) {
+            out.push(self.num(c));
         }
         let mut i = 0;
         while i < split.len() {
@@ -541,16 +553,16 @@ impl Exprs {
             Node::Pow(base, e) => ex.is_plain_power(*base, *e),
             _ => false,
         };
-        let parts = |ex: &Exprs, m: Id| -> Option<(Option<Id>, Vec<Id>)> {
+        let parts = |ex: &Exprs, m: Id| -> Option<(Option<Id>, Ids)> {
             match ex.node(m) {
                 Node::Mul(fs) => {
                     let (c, rest) = match ex.node(fs[0]) {
                         Node::Num(_) => (Some(fs[0]), &fs[1..]),
                         _ => (None, &fs[..]),
                     };
-                    rest.iter().all(|&f| simple(ex, f)).then(|| (c, rest.to_vec()))
+                    rest.iter().all(|&f| simple(ex, f)).then(|| (c, SmallVec::from_slice(rest)))
                 }
-                _ => simple(ex, m).then(|| (None, vec![m])),
+                _ => simple(ex, m).then(|| (None, smallvec::smallvec![m])),
             }
         };
         let (ca, fa) = parts(self, a)?;
@@ -559,7 +571,7 @@ impl Exprs {
             Node::Pow(b, _) => b,
             _ => f,
         };
-        let mut out = Vec::with_capacity(fa.len() + fb.len() + 1);
+        let mut out: Ids = SmallVec::with_capacity(fa.len() + fb.len() + 1);
         let (mut i, mut j) = (0, 0);
         while i < fa.len() && j < fb.len() {
             match self.cmp(base(self, fa[i]), base(self, fb[j])) {
@@ -637,22 +649,16 @@ impl Exprs {
     /// The product of `factors`, flattened, with powers of a common base collected and
     /// numbers folded; a number times a sum is distributed.
     pub fn mul(&mut self, factors: &[Id]) -> Id {
-        // The coefficient; `None` is 1 (most products have none).
-        let mut coef: Option<Rational> = None;
-        let scale = |coef: &mut Option<Rational>, r: &Rational| {
-            *coef = Some(match coef.take() {
-                None => r.clone(),
-                Some(c) => &c * r,
-            });
-        };
-        let mut split: Vec<(Id, Id)> = Vec::with_capacity(factors.len() + 4);
+        // The coefficient (most products have none, or one number as it is).
+        let mut coef = Coef::One;
+        let mut split: SmallVec<[(Id, Id); 8]> = SmallVec::with_capacity(factors.len() + 4);
         for &f in factors {
             match &self.nodes[f.index()] {
-                Node::Num(r) => scale(&mut coef, r),
+                Node::Num(_) => coef.times(self, f),
                 Node::Mul(fs) => {
                     for &g in fs.iter() {
                         match &self.nodes[g.index()] {
-                            Node::Num(r) => scale(&mut coef, r),
+                            Node::Num(_) => coef.times(self, g),
                             _ => split.push(self.split_power(g)),
                         }
                     }
@@ -660,13 +666,13 @@ impl Exprs {
                 _ => split.push(self.split_power(f)),
             }
         }
-        if coef.as_ref().is_some_and(Rational::is_zero) {
+        if coef.is_zero(self) {
             return self.zero();
         }
         if split.len() > 1 {
             split.sort_by(|a, b| self.cmp(a.0, b.0));
         }
-        let mut out: Vec<Id> = Vec::with_capacity(split.len() + 1);
+        let mut out: Ids = SmallVec::with_capacity(split.len() + 1);
         // Whether a power folded into something with another base, so that `out` may be
         // out of order (otherwise it is in the order of the bases, sorted above).
         let mut reordered = false;
@@ -680,19 +686,19 @@ impl Exprs {
             let exponent = if j == i + 1 {
                 split[i].1
             } else {
-                let exps: Vec<Id> = split[i..j].iter().map(|p| p.1).collect();
+                let exps: Ids = split[i..j].iter().map(|p| p.1).collect();
                 self.add(&exps)
             };
             i = j;
             let p = self.pow(base, exponent);
             match &self.nodes[p.index()] {
-                Node::Num(r) => scale(&mut coef, r),
+                Node::Num(_) => coef.times(self, p),
                 Node::Mul(fs) => {
                     // A power that split into factors, e.g. (4*x)^(1/2) → 2*x^(1/2).
                     reordered = true;
                     for &g in fs.iter() {
                         match &self.nodes[g.index()] {
-                            Node::Num(r) => scale(&mut coef, r),
+                            Node::Num(_) => coef.times(self, g),
                             _ => out.push(g),
                         }
                     }
@@ -704,8 +710,8 @@ impl Exprs {
                 }
             }
         }
-        let coef = coef.filter(|c| !c.is_one());
-        if coef.as_ref().is_some_and(Rational::is_zero) {
+        let coef = coef.unless_one(self);
+        if coef.is_zero(self) {
             return self.zero();
         }
         if reordered && out.len() > 1 {
@@ -718,21 +724,21 @@ impl Exprs {
                 out.windows(2).any(|w| self.split_power(w[0]).0 == self.split_power(w[1]).0);
             if shared {
                 let mut all = out;
-                if let Some(c) = coef.filter(|c| !c.is_one()) {
-                    all.push(self.num(c));
+                if !matches!(coef, Coef::One) {
+                    all.push(coef.id(self));
                 }
                 return self.mul(&all);
             }
         }
-        let Some(coef) = coef else {
+        if matches!(coef, Coef::One) {
             return match out.len() {
                 0 => self.one(),
                 1 => out[0],
                 _ => self.intern_list(List::Mul, &out),
             };
-        };
+        }
         if out.is_empty() {
-            return self.num(coef);
+            return coef.id(self);
         }
         if out.len() == 1
             && let Node::Add(ts) = self.node(out[0])
@@ -741,12 +747,12 @@ impl Exprs {
             // c * (a + b) → c*a + c*b, so that like terms meet (not into a grouped sum of
             // the working form, which stays whole).
             let ts = ts.clone();
-            let c = self.num(coef);
+            let c = coef.id(self);
             let scaled: Vec<Id> = ts.iter().map(|&t| self.mul(&[c, t])).collect();
             return self.add(&scaled);
         }
         let mut all = Vec::with_capacity(out.len() + 1);
-        all.push(self.num(coef));
+        all.push(coef.id(self));
         all.extend(out);
         self.intern_list(List::Mul, &all)
     }
@@ -1011,6 +1017,52 @@ fn hash_node(node: &Node) -> u64 {
             let mut h = FxHasher(0);
             node.hash(&mut h);
             h.finish()
+        }
+    }
+}
+
+/// A product's numeric coefficient as `mul` collects it: none, one number as its node
+/// (most products: no arithmetic, no new number to intern), or a computed value.
+enum Coef {
+    One,
+    Node(Id),
+    Value(Rational),
+}
+
+impl Coef {
+    /// Multiplies in the number node `n`.
+    fn times(&mut self, ex: &Exprs, n: Id) {
+        let r = ex.as_num(n).expect("a number node");
+        *self = match std::mem::replace(self, Coef::One) {
+            Coef::One => Coef::Node(n),
+            Coef::Node(a) => Coef::Value(ex.as_num(a).expect("a number node") * r),
+            Coef::Value(v) => Coef::Value(&v * r),
+        };
+    }
+
+    fn value<'a>(&'a self, ex: &'a Exprs) -> Option<&'a Rational> {
+        match self {
+            Coef::One => None,
+            Coef::Node(n) => ex.as_num(*n),
+            Coef::Value(v) => Some(v),
+        }
+    }
+
+    fn is_zero(&self, ex: &Exprs) -> bool {
+        self.value(ex).is_some_and(Rational::is_zero)
+    }
+
+    /// `One` if the value is one.
+    fn unless_one(self, ex: &Exprs) -> Coef {
+        if self.value(ex).is_some_and(Rational::is_one) { Coef::One } else { self }
+    }
+
+    /// The coefficient as a node.
+    fn id(self, ex: &mut Exprs) -> Id {
+        match self {
+            Coef::One => ex.one(),
+            Coef::Node(n) => n,
+            Coef::Value(v) => ex.num(v),
         }
     }
 }
