@@ -344,13 +344,14 @@ impl Exprs {
         if px == one && py == one {
             return None;
         }
+        // The rests hold no sine or cosine, but powers of one base may meet in a sum
+        // (`√s · √s`), which the general path multiplies out.
         let p = self.mul2(px, py);
-        let apart = |ex: &Exprs, f: Id| ex.is_expandable_sum(f) || ex.is_trig_base(f);
-        let apart = match self.node(p) {
-            Node::Mul(fs) => fs.iter().any(|&f| apart(self, f)),
-            _ => apart(self, p),
+        let sum = match self.node(p) {
+            Node::Mul(fs) => fs.iter().any(|&f| self.is_expandable_sum(f)),
+            _ => self.is_expandable_sum(p),
         };
-        if apart {
+        if sum {
             return None;
         }
         if tx == one || ty == one {
@@ -379,12 +380,12 @@ impl Exprs {
         if let Some(&r) = self.canon_cache.split.get(&x) {
             return r;
         }
-        let factors: Vec<Id> = match self.node(x) {
-            Node::Mul(fs) => fs.to_vec(),
+        let factors: crate::exprs::Ids = match self.node(x) {
+            Node::Mul(fs) => crate::exprs::Ids::from_slice(fs),
             Node::Add(_) => return None,
-            _ => vec![x],
+            _ => smallvec::smallvec![x],
         };
-        let (mut rest, mut trig) = (Vec::with_capacity(factors.len()), Vec::new());
+        let (mut rest, mut trig) = (crate::exprs::Ids::new(), crate::exprs::Ids::new());
         let mut ok = true;
         for f in factors {
             match self.trig_factor(f) {

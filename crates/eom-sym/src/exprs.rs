@@ -364,24 +364,18 @@ impl Exprs {
 
     /// The sum of `terms`, flattened, with like terms collected and numbers folded.
     pub fn add(&mut self, terms: &[Id]) -> Id {
-        // The constant; `None` is 0 (most sums have none).
-        let mut constant: Option<Rational> = None;
-        let plus = |constant: &mut Option<Rational>, r: &Rational| {
-            *constant = Some(match constant.take() {
-                None => r.clone(),
-                Some(c) => &c + r,
-            });
-        };
+        // The constant (most sums have none).
+        let mut constant = Folded::Empty;
         // The non-number terms; like terms (equal but for the coefficient) are collected
         // below without building their coefficient-free parts as nodes.
         let mut split: Ids = SmallVec::with_capacity(terms.len());
         for &t in terms {
             match self.node(t) {
-                Node::Num(r) => plus(&mut constant, r),
+                Node::Num(_) => constant.plus(self, t),
                 Node::Add(ts) => {
                     for &u in ts.iter() {
                         match &self.nodes[u.index()] {
-                            Node::Num(r) => plus(&mut constant, r),
+                            Node::Num(_) => constant.plus(self, u),
                             _ => split.push(u),
                         }
                     }
@@ -393,8 +387,8 @@ impl Exprs {
             split.sort_by(|&a, &b| self.cmp_rest(a, b));
         }
         let mut out: Ids = SmallVec::with_capacity(split.len() + 1);
-        if let Some(c) = constant.filter(|c| !c.is_zero()) {
-            out.push(self.num(c));
+        if let Some(c) = constant.unless(self, Rational::is_zero).id(self) {
+            out.push(c);
         }
         let mut i = 0;
         while i < split.len() {
@@ -650,7 +644,7 @@ impl Exprs {
     /// numbers folded; a number times a sum is distributed.
     pub fn mul(&mut self, factors: &[Id]) -> Id {
         // The coefficient (most products have none, or one number as it is).
-        let mut coef = Coef::One;
+        let mut coef = Folded::Empty;
         let mut split: SmallVec<[(Id, Id); 8]> = SmallVec::with_capacity(factors.len() + 4);
         for &f in factors {
             match &self.nodes[f.index()] {
@@ -710,7 +704,7 @@ impl Exprs {
                 }
             }
         }
-        let coef = coef.unless_one(self);
+        let coef = coef.unless(self, Rational::is_one);
         if coef.is_zero(self) {
             return self.zero();
         }
@@ -724,21 +718,19 @@ impl Exprs {
                 out.windows(2).any(|w| self.split_power(w[0]).0 == self.split_power(w[1]).0);
             if shared {
                 let mut all = out;
-                if !matches!(coef, Coef::One) {
-                    all.push(coef.id(self));
-                }
+                all.extend(coef.id(self));
                 return self.mul(&all);
             }
         }
-        if matches!(coef, Coef::One) {
+        let Some(coef) = coef.id(self) else {
             return match out.len() {
                 0 => self.one(),
                 1 => out[0],
                 _ => self.intern_list(List::Mul, &out),
             };
-        }
+        };
         if out.is_empty() {
-            return coef.id(self);
+            return coef;
         }
         if out.len() == 1
             && let Node::Add(ts) = self.node(out[0])
@@ -747,12 +739,12 @@ impl Exprs {
             // c * (a + b) → c*a + c*b, so that like terms meet (not into a grouped sum of
             // the working form, which stays whole).
             let ts = ts.clone();
-            let c = coef.id(self);
+            let c = coef;
             let scaled: Vec<Id> = ts.iter().map(|&t| self.mul(&[c, t])).collect();
             return self.add(&scaled);
         }
         let mut all = Vec::with_capacity(out.len() + 1);
-        all.push(coef.id(self));
+        all.push(coef);
         all.extend(out);
         self.intern_list(List::Mul, &all)
     }
@@ -1021,30 +1013,39 @@ fn hash_node(node: &Node) -> u64 {
     }
 }
 
-/// A product's numeric coefficient as `mul` collects it: none, one number as its node
-/// (most products: no arithmetic, no new number to intern), or a computed value.
-enum Coef {
-    One,
+/// A number folded from number nodes, as `mul` collects a product's coefficient and `add`
+/// a sum's constant: none yet (the operation's identity), one number as its node (most
+/// products and sums: no arithmetic, no new number to intern), or a computed value.
+enum Folded {
+    Empty,
     Node(Id),
     Value(Rational),
 }
 
-impl Coef {
-    /// Multiplies in the number node `n`.
-    fn times(&mut self, ex: &Exprs, n: Id) {
+impl Folded {
+    /// Folds in the number node `n` by `op`.
+    fn fold(&mut self, ex: &Exprs, n: Id, op: fn(&Rational, &Rational) -> Rational) {
         let r = ex.as_num(n).expect("a number node");
-        *self = match std::mem::replace(self, Coef::One) {
-            Coef::One => Coef::Node(n),
-            Coef::Node(a) => Coef::Value(ex.as_num(a).expect("a number node") * r),
-            Coef::Value(v) => Coef::Value(&v * r),
+        *self = match std::mem::replace(self, Folded::Empty) {
+            Folded::Empty => Folded::Node(n),
+            Folded::Node(a) => Folded::Value(op(ex.as_num(a).expect("a number node"), r)),
+            Folded::Value(v) => Folded::Value(op(&v, r)),
         };
+    }
+
+    fn times(&mut self, ex: &Exprs, n: Id) {
+        self.fold(ex, n, |a, b| a * b);
+    }
+
+    fn plus(&mut self, ex: &Exprs, n: Id) {
+        self.fold(ex, n, |a, b| a + b);
     }
 
     fn value<'a>(&'a self, ex: &'a Exprs) -> Option<&'a Rational> {
         match self {
-            Coef::One => None,
-            Coef::Node(n) => ex.as_num(*n),
-            Coef::Value(v) => Some(v),
+            Folded::Empty => None,
+            Folded::Node(n) => ex.as_num(*n),
+            Folded::Value(v) => Some(v),
         }
     }
 
@@ -1052,17 +1053,17 @@ impl Coef {
         self.value(ex).is_some_and(Rational::is_zero)
     }
 
-    /// `One` if the value is one.
-    fn unless_one(self, ex: &Exprs) -> Coef {
-        if self.value(ex).is_some_and(Rational::is_one) { Coef::One } else { self }
+    /// `Empty` if the value is the operation's identity (`is_identity`).
+    fn unless(self, ex: &Exprs, is_identity: fn(&Rational) -> bool) -> Folded {
+        if self.value(ex).is_some_and(is_identity) { Folded::Empty } else { self }
     }
 
-    /// The coefficient as a node.
-    fn id(self, ex: &mut Exprs) -> Id {
+    /// The number as a node, `None` if empty.
+    fn id(self, ex: &mut Exprs) -> Option<Id> {
         match self {
-            Coef::One => ex.one(),
-            Coef::Node(n) => n,
-            Coef::Value(v) => ex.num(v),
+            Folded::Empty => None,
+            Folded::Node(n) => Some(n),
+            Folded::Value(v) => Some(ex.num(v)),
         }
     }
 }
