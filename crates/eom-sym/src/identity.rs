@@ -112,8 +112,8 @@ fn rational(r: &Rational) -> Option<Fp> {
         }
         if sign == num_bigint::Sign::Minus { v.neg() } else { v }
     };
-    let d = reduce(r.denom()).inv()?;
-    Some(reduce(r.numer()).mul(d))
+    let d = reduce(&r.denom()).inv()?;
+    Some(reduce(&r.numer()).mul(d))
 }
 
 /// Why the exact test cannot decide.

@@ -226,7 +226,7 @@ impl Exprs {
             prec: Prec::Atom,
             func: false,
         };
-        let (p, q) = (coef.numer(), coef.denom());
+        let (p, q) = (&coef.numer(), &coef.denom());
         let (p_is_one, q_is_one) = (p.magnitude().is_one(), q.is_one());
         if denom.is_empty() {
             let single = factors.len() == 1 && numer.len() == 1;
