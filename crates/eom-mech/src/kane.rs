@@ -8,6 +8,15 @@
 //! virtual work per speed, as in eq. (10): a force at a point times the point's partial
 //! velocity, a torque times its body's partial angular velocity; springs enter by their
 //! potential, `−∂Π/∂q_r`. Gravity is an active force `m g` at each centre of mass.
+//!
+//! `M` is not read off `F_r*`: the coefficient of `u̇_s` in `F_r*` is a body's
+//! `m ∂v/∂u_r·∂v/∂u_s + ∂ω/∂u_r·I ∂ω/∂u_s`, so each body's share of `M` is formed from its
+//! partial velocities (the upper triangle only), and `F` from the accelerations at `u̇ = 0`.
+//! The same share gives the body's kinetic energy, `½ uᵀ M_body u`, wherever its velocities
+//! are linear in the speeds (no term free of them), so `K` is not multiplied out a second
+//! time; where they are not, `K` is formed from the velocities. Every expression is
+//! canonical, and the canonical form is unique, so these are the nodes that multiplying
+//! out `F_r*` and `½ m v·v + ½ ω·I ω` gives.
 
 use eom_sym::Id;
 
@@ -77,15 +86,24 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         return Ok(w);
     }
     let mut s = Skeleton::new(system, Form::Canonical)?;
-    let energies = s.energies(system)?;
+    // `K` is read off `M` below (`½ uᵀ M u`, body by body), not multiplied out again.
+    let mut energies = s.energies_in(system, false)?;
     let generalized = s.generalized_forces(&energies.loads);
     let speeds = s.state.speeds.clone();
+    let rates = s.state.speed_rates.clone();
     let coordinates = s.state.coordinates.clone();
     let n = speeds.len();
     let ex = s.ex();
+    let u: Vec<Id> = speeds.iter().map(|&u| ex.sym(u)).collect();
+    let u_dot: Vec<Id> = rates.iter().map(|&a| ex.sym(a)).collect();
 
+    // Each body's share of `M` (upper triangle), and its centre's acceleration and its
+    // angular acceleration (or Euler torque) at `u̇ = 0`, the part `F` keeps.
+    let mut mass_matrix: Vec<Vec<Id>> = vec![Vec::new(); n];
     let mut bodies = Vec::with_capacity(system.bodies.len());
-    for (body, terms) in system.bodies.iter().zip(&energies.bodies) {
+    let mut at_rest = Vec::with_capacity(system.bodies.len());
+    let mut body_kinetic = vec![ex.zero(); system.bodies.len()];
+    for (i, (body, terms)) in system.bodies.iter().zip(&energies.bodies).enumerate() {
         let partial = |ex: &mut eom_sym::Exprs, v: Id| -> Vec<Id> {
             speeds
                 .iter()
@@ -97,7 +115,8 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         };
         let px = partial(ex, terms.velocity[0]);
         let py = partial(ex, terms.velocity[1]);
-        let partial_velocities = px.into_iter().zip(py).map(|(x, y)| [x, y]).collect();
+        let partial_velocities: Vec<[Id; 2]> =
+            px.into_iter().zip(py).map(|(x, y)| [x, y]).collect();
         let acceleration = terms.velocity.map(|v| {
             let a = ex.dt(v);
             ex.canonical(a)
@@ -109,6 +128,36 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
             }
             _ => (None, None),
         };
+        let mass = ex.canonical(body.mass);
+        let inertia = body.inertia.map(|i| ex.canonical(i));
+        let block = upper(n, |r, s| {
+            let v = dot(ex, &partial_velocities[r], &partial_velocities[s]);
+            let mut t = vec![ex.canonical_product(&[mass, v])];
+            if let (Some(pw), Some(inertia)) = (&partial_angular_velocities, inertia) {
+                t.push(ex.canonical_product(&[inertia, pw[r], pw[s]]));
+            }
+            ex.add(&t)
+        });
+        let mut moving = terms.velocity.to_vec();
+        moving.extend(partial_angular_velocities.as_ref().and(terms.angular_velocity));
+        body_kinetic[i] = if in_speeds(ex, &moving, &speeds) {
+            quadratic_form(ex, &block, &u)
+        } else {
+            crate::energy::body_kinetic(
+                ex,
+                body,
+                terms.velocity,
+                terms.angular_velocity,
+                Form::Canonical,
+            )
+        };
+        add_block(ex, &mut mass_matrix, &block);
+        at_rest.push((
+            acceleration.map(|a| free_of(ex, a, &rates)),
+            angular_acceleration.map(|a| free_of(ex, a, &rates)),
+            mass,
+            inertia,
+        ));
         bodies.push(KaneBody {
             name: body.name.clone(),
             partial_velocities,
@@ -119,7 +168,9 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
     }
 
     let mut solids = Vec::with_capacity(system.solids.len());
-    for (solid, terms) in system.solids.iter().zip(&energies.solids) {
+    let mut solids_at_rest = Vec::with_capacity(system.solids.len());
+    let mut solid_kinetic = vec![ex.zero(); system.solids.len()];
+    for (i, (solid, terms)) in system.solids.iter().zip(&energies.solids).enumerate() {
         let partial = |ex: &mut eom_sym::Exprs, v: &crate::Vec3| -> Vec<crate::Vec3> {
             speeds
                 .iter()
@@ -147,6 +198,40 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
                 }
                 None => (None, None, None),
             };
+        let mass = ex.canonical(solid.mass);
+        let inertia = solid.inertia.map(|row| row.map(|c| ex.canonical(c)));
+        // `I ∂ω/∂u_s`, body-frame components, per speed.
+        let inertia_partials: Option<Vec<crate::Vec3>> =
+            partial_angular_velocities.as_ref().map(|pw| {
+                pw.iter()
+                    .map(|w| {
+                        let w = *w;
+                        inertia.map(|row| dot(ex, &row, &w))
+                    })
+                    .collect()
+            });
+        let block = upper(n, |r, s| {
+            let v = dot(ex, &partial_velocities[r], &partial_velocities[s]);
+            let mut t = vec![ex.canonical_product(&[mass, v])];
+            if let (Some(pw), Some(ipw)) = (&partial_angular_velocities, &inertia_partials) {
+                t.push(dot(ex, &pw[r], &ipw[s]));
+            }
+            ex.add(&t)
+        });
+        let mut moving = terms.velocity.to_vec();
+        moving.extend(terms.angular_velocity.iter().flatten());
+        solid_kinetic[i] = if in_speeds(ex, &moving, &speeds) {
+            quadratic_form(ex, &block, &u)
+        } else {
+            let (v, w) = (&terms.velocity, terms.angular_velocity.as_ref());
+            crate::energy::solid_kinetic(ex, solid, v, w, Form::Canonical)
+        };
+        add_block(ex, &mut mass_matrix, &block);
+        solids_at_rest.push((
+            acceleration.map(|a| free_of(ex, a, &rates)),
+            inertia_torque.map(|t| t.map(|c| free_of(ex, c, &rates))),
+            mass,
+        ));
         solids.push(KaneSolid {
             name: solid.name.clone(),
             partial_velocities,
@@ -156,15 +241,31 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
             inertia_torque,
         });
     }
-    let solid_masses: Vec<Id> = system.solids.iter().map(|b| ex.canonical(b.mass)).collect();
+    for (b, k) in energies.bodies.iter_mut().zip(&body_kinetic) {
+        b.kinetic_energy = *k;
+    }
+    for (b, k) in energies.solids.iter_mut().zip(&solid_kinetic) {
+        b.kinetic_energy = *k;
+    }
+    let k_terms: Vec<Id> = body_kinetic.iter().chain(&solid_kinetic).copied().collect();
+    energies.kinetic = ex.add(&k_terms);
+    // `M` is symmetric: the lower triangle is the upper one's.
+    let upper_rows = mass_matrix;
+    let mut mass_matrix: Vec<Vec<Id>> = (0..n)
+        .map(|r| {
+            (0..n)
+                .map(|c| if c >= r { upper_rows[r][c - r] } else { upper_rows[c][r - c] })
+                .collect()
+        })
+        .collect();
 
     // The springs' potential (gravity is an active force below, not a potential).
     let springs: Vec<Id> = energies.loads.iter().filter_map(|l| l.potential).collect();
     let gravity = system.gravity.map(|g| ex.canonical(g));
-    let masses: Vec<Id> = system.bodies.iter().map(|b| ex.canonical(b.mass)).collect();
     let mut active = Vec::with_capacity(n);
     let mut inertia = Vec::with_capacity(n);
-    let mut residuals = Vec::with_capacity(n);
+    let mut forcing = Vec::with_capacity(n);
+    let mut rows_from_loads = Vec::new();
     for r in 0..n {
         let mut f = vec![generalized[r]];
         for &part in &springs {
@@ -172,23 +273,23 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
             let d = ex.canonical(d);
             f.push(ex.neg(d));
         }
+        // `−F_r*` at `u̇ = 0`: the bodies' terms that `M u̇` leaves.
         let mut star = Vec::new();
-        for ((body, k), &mass) in system.bodies.iter().zip(&bodies).zip(&masses) {
-            let centre = (mass, &k.partial_velocities[r][..], &k.acceleration[..]);
+        for (k, (a, alpha, mass, body_inertia)) in bodies.iter().zip(&at_rest) {
+            let centre = (*mass, &k.partial_velocities[r][..], &a[..]);
             translation(ex, centre, &gravity, &mut f, &mut star);
-            if let (Some(pw), Some(alpha), Some(inertia)) =
-                (&k.partial_angular_velocities, k.angular_acceleration, body.inertia)
+            if let (Some(pw), Some(alpha), Some(body_inertia)) =
+                (&k.partial_angular_velocities, *alpha, *body_inertia)
                 && !ex.is_zero(pw[r])
             {
-                let inertia = ex.canonical(inertia);
-                star.push(ex.canonical_product(&[inertia, alpha, pw[r]]));
+                star.push(ex.canonical_product(&[body_inertia, alpha, pw[r]]));
             }
         }
-        for (k, &mass) in solids.iter().zip(&solid_masses) {
-            let centre = (mass, &k.partial_velocities[r][..], &k.acceleration[..]);
+        for (k, (a, torque, mass)) in solids.iter().zip(&solids_at_rest) {
+            let centre = (*mass, &k.partial_velocities[r][..], &a[..]);
             translation(ex, centre, &gravity, &mut f, &mut star);
-            if let (Some(pw), Some(torque)) = (&k.partial_angular_velocities, k.inertia_torque) {
-                for (&p, &t) in pw[r].iter().zip(&torque) {
+            if let (Some(pw), Some(torque)) = (&k.partial_angular_velocities, torque) {
+                for (&p, &t) in pw[r].iter().zip(torque) {
                     if !ex.is_zero(p) && !ex.is_zero(t) {
                         star.push(ex.canonical_product(&[t, p]));
                     }
@@ -196,23 +297,124 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
             }
         }
         let fr = ex.add(&f);
-        let minus_star = ex.add(&star);
+        let star_at_rest = ex.add(&star);
+        // −F_r* = Σ_s M_rs u̇_s + (its part at u̇ = 0).
+        let mut minus_star: Vec<Id> =
+            (0..n).map(|s| ex.canonical_product(&[mass_matrix[r][s], u_dot[s]])).collect();
+        minus_star.push(star_at_rest);
+        let minus_star = ex.add(&minus_star);
         let fr_star = ex.neg(minus_star);
-        // F_r + F_r* = 0, written as M u̇ − F.
-        let residual = ex.sub(minus_star, fr);
+        // F_r + F_r* = 0 is M u̇ = F with F_r = (F_r + F_r*) at u̇ = 0.
+        let f_r = ex.sub(fr, star_at_rest);
+        forcing.push(ex.canonical(f_r));
+        if free_of(ex, fr, &rates) != fr {
+            // A load that holds an acceleration: the row is the residual's, as it stands.
+            rows_from_loads.push((r, ex.sub(minus_star, fr)));
+        }
         active.push(fr);
         inertia.push(fr_star);
-        residuals.push(ex.canonical(residual));
     }
-    let mut mass_matrix = Vec::with_capacity(n);
-    let mut forcing = Vec::with_capacity(n);
-    for residual in residuals {
+    for (r, residual) in rows_from_loads {
+        let residual = s.ex().canonical(residual);
         let (row, f) = s.split(residual);
-        mass_matrix.push(row);
-        forcing.push(f);
+        mass_matrix[r] = row;
+        forcing[r] = f;
     }
     let terms = KaneTerms { bodies, solids, active, inertia };
     s.finish(mass_matrix, forcing, generalized, energies, Derivation::Kane(Box::new(terms)))
+}
+
+/// The upper triangle of an `n × n` matrix, `entry(r, s)` for `s ≥ r`: row `r` holds
+/// columns `r..n`.
+fn upper(n: usize, mut entry: impl FnMut(usize, usize) -> Id) -> Vec<Vec<Id>> {
+    (0..n).map(|r| (r..n).map(|s| entry(r, s)).collect()).collect()
+}
+
+/// Adds a body's upper triangle of `M` to the sum of those before it.
+fn add_block(ex: &mut eom_sym::Exprs, sum: &mut [Vec<Id>], block: &[Vec<Id>]) {
+    for (row, b) in sum.iter_mut().zip(block) {
+        if row.is_empty() {
+            row.extend_from_slice(b);
+        } else {
+            for (m, &e) in row.iter_mut().zip(b) {
+                *m = ex.add(&[*m, e]);
+            }
+        }
+    }
+}
+
+/// `a·b` of canonical components, in canonical form.
+fn dot(ex: &mut eom_sym::Exprs, a: &[Id], b: &[Id]) -> Id {
+    let mut terms = Vec::with_capacity(a.len());
+    for (&x, &y) in a.iter().zip(b) {
+        if !ex.is_zero(x) && !ex.is_zero(y) {
+            terms.push(ex.canonical_product(&[x, y]));
+        }
+    }
+    ex.add(&terms)
+}
+
+/// `½ uᵀ B u` for the upper triangle `B` of a symmetric matrix: `½ Σ B_rr u_r² +
+/// Σ_{r<s} B_rs u_r u_s`, in canonical form. It is a body's `K` where its velocity and
+/// angular velocity are linear in the speeds (`v = Σ ∂v/∂u_r u_r`), since its share of `M`
+/// is `m ∂v/∂u_r·∂v/∂u_s + ∂ω/∂u_r·I ∂ω/∂u_s`.
+fn quadratic_form(ex: &mut eom_sym::Exprs, block: &[Vec<Id>], u: &[Id]) -> Id {
+    let half = ex.num(eom_sym::Rational::frac(1, 2).expect("nonzero"));
+    let mut terms = Vec::new();
+    for (r, row) in block.iter().enumerate() {
+        for (k, &b) in row.iter().enumerate() {
+            let s = r + k;
+            if ex.is_zero(b) {
+                continue;
+            }
+            let t = if s == r {
+                ex.canonical_product(&[half, b, u[r], u[r]])
+            } else {
+                ex.canonical_product(&[b, u[r], u[s]])
+            };
+            terms.push(t);
+        }
+    }
+    ex.add(&terms)
+}
+
+/// The terms of a canonical sum free of every symbol of `symbols`: the sum at those
+/// symbols zero, for a sum at most linear in each of them.
+fn free_of(ex: &mut eom_sym::Exprs, e: Id, symbols: &[eom_sym::Symbol]) -> Id {
+    let terms: Vec<Id> = match ex.node(e) {
+        eom_sym::Node::Add(ts) => ts.to_vec(),
+        _ => vec![e],
+    };
+    let kept: Vec<Id> = terms.iter().copied().filter(|&t| !mentions(ex, t, symbols)).collect();
+    if kept.len() == terms.len() { e } else { ex.add(&kept) }
+}
+
+/// Whether a monomial holds one of `symbols`: its factors and their arguments walked a few
+/// levels deep (a canonical term is shallow), anything deeper searched whole.
+fn mentions(ex: &eom_sym::Exprs, t: Id, symbols: &[eom_sym::Symbol]) -> bool {
+    fn walk(ex: &eom_sym::Exprs, t: Id, symbols: &[eom_sym::Symbol], depth: u8) -> bool {
+        use eom_sym::Node;
+        if depth == 0 {
+            return symbols.iter().any(|&s| ex.contains(t, s));
+        }
+        match ex.node(t) {
+            Node::Num(_) => false,
+            Node::Sym(s) => symbols.contains(s),
+            Node::Pow(b, e) => walk(ex, *b, symbols, depth - 1) || walk(ex, *e, symbols, depth - 1),
+            Node::Call(_, a) => walk(ex, *a, symbols, depth - 1),
+            Node::Mul(fs) | Node::Add(fs) => fs.iter().any(|&f| walk(ex, f, symbols, depth - 1)),
+        }
+    }
+    walk(ex, t, symbols, 6)
+}
+
+/// Whether canonical velocities are linear in the speeds, with no term free of them (as
+/// where positions do not depend on time of their own).
+fn in_speeds(ex: &mut eom_sym::Exprs, velocities: &[Id], speeds: &[eom_sym::Symbol]) -> bool {
+    velocities.iter().all(|&v| {
+        let rest = free_of(ex, v, speeds);
+        ex.is_zero(rest)
+    })
 }
 
 /// A centre of mass's part of `F_r` (gravity, `m g·∂v/∂u_r`) and of `−F_r*`

@@ -62,16 +62,26 @@ impl Skeleton {
 
     /// Each body's kinematics and energies, each load's virtual work, and their sums.
     pub(crate) fn energies(&mut self, system: &System) -> Result<Energies, MechError> {
+        self.energies_in(system, true)
+    }
+
+    /// [`Skeleton::energies`]; without `kinetic`, every body's `K` and their sum are left
+    /// zero for the caller to fill in (as Kane's method does from `M`).
+    pub(crate) fn energies_in(
+        &mut self,
+        system: &System,
+        kinetic: bool,
+    ) -> Result<Energies, MechError> {
         let ex = &mut self.sys.exprs;
         let (q, u) = (&self.state.coordinates, &self.state.speeds);
-        let bodies =
-            body_terms(ex, &system.bodies, [system.gravity[0], system.gravity[1]], self.form);
+        let gravity = [system.gravity[0], system.gravity[1]];
+        let bodies = body_terms(ex, &system.bodies, gravity, self.form, kinetic);
         let mut frames = crate::space::frame_terms(ex, &system.frames)?;
         let form = self.form;
         for f in &mut frames {
             f.angular_velocity = f.angular_velocity.map(|w| form.of(ex, w));
         }
-        let solids = crate::energy::solid_terms(ex, system, &frames, self.form);
+        let solids = crate::energy::solid_terms(ex, system, &frames, self.form, kinetic);
         let mut loads = Vec::with_capacity(system.loads.len());
         for load in &system.loads {
             loads.push(load_terms(ex, system, (&frames, &solids), load, q, u, self.form)?);
