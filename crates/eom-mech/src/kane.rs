@@ -105,13 +105,7 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
     let mut body_kinetic = vec![ex.zero(); system.bodies.len()];
     for (i, (body, terms)) in system.bodies.iter().zip(&energies.bodies).enumerate() {
         let partial = |ex: &mut eom_sym::Exprs, v: Id| -> Vec<Id> {
-            speeds
-                .iter()
-                .map(|&u| {
-                    let d = ex.diff(v, u);
-                    ex.canonical(d)
-                })
-                .collect()
+            speeds.iter().map(|&u| partial_of(ex, v, u)).collect()
         };
         let px = partial(ex, terms.velocity[0]);
         let py = partial(ex, terms.velocity[1]);
@@ -172,15 +166,7 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
     let mut solid_kinetic = vec![ex.zero(); system.solids.len()];
     for (i, (solid, terms)) in system.solids.iter().zip(&energies.solids).enumerate() {
         let partial = |ex: &mut eom_sym::Exprs, v: &crate::Vec3| -> Vec<crate::Vec3> {
-            speeds
-                .iter()
-                .map(|&u| {
-                    v.map(|c| {
-                        let d = ex.diff(c, u);
-                        ex.canonical(d)
-                    })
-                })
-                .collect()
+            speeds.iter().map(|&u| v.map(|c| partial_of(ex, c, u))).collect()
         };
         let canonical_dt = |ex: &mut eom_sym::Exprs, v: &crate::Vec3| {
             v.map(|c| {
@@ -324,6 +310,36 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
     s.finish(mass_matrix, forcing, generalized, energies, Derivation::Kane(Box::new(terms)))
 }
 
+/// `∂e/∂u` of a canonical `e`, in canonical form. A velocity is linear in the speeds, so
+/// its terms hold `u` as a factor of power one or not at all: the derivative is the sum of
+/// the terms that hold it, with `u` taken out, which are canonical monomials as they stand
+/// (distinct ones, as the terms were). Otherwise it is differentiated and put in form.
+fn partial_of(ex: &mut eom_sym::Exprs, e: Id, u: eom_sym::Symbol) -> Id {
+    use eom_sym::Node;
+    let terms: Vec<Id> = match ex.node(e) {
+        Node::Add(ts) => ts.to_vec(),
+        _ => vec![e],
+    };
+    let mut out = Vec::with_capacity(terms.len());
+    for t in terms {
+        let factors: Vec<Id> = match ex.node(t) {
+            Node::Mul(fs) => fs.to_vec(),
+            _ => vec![t],
+        };
+        let at = factors.iter().position(|&f| ex.as_sym(f) == Some(u));
+        let rest: Vec<Id> = factors.iter().copied().filter(|&f| ex.as_sym(f) != Some(u)).collect();
+        if rest.iter().any(|&f| mentions(ex, f, &[u])) {
+            // `u` to another power, or inside a factor: the general way.
+            let d = ex.diff(e, u);
+            return ex.canonical(d);
+        }
+        if at.is_some() {
+            out.push(ex.mul(&rest));
+        }
+    }
+    ex.add(&out)
+}
+
 /// The upper triangle of an `n × n` matrix, `entry(r, s)` for `s ≥ r`: row `r` holds
 /// columns `r..n`.
 fn upper(n: usize, mut entry: impl FnMut(usize, usize) -> Id) -> Vec<Vec<Id>> {
@@ -418,7 +434,8 @@ fn in_speeds(ex: &mut eom_sym::Exprs, velocities: &[Id], speeds: &[eom_sym::Symb
 }
 
 /// A centre of mass's part of `F_r` (gravity, `m g·∂v/∂u_r`) and of `−F_r*`
-/// (`m a·∂v/∂u_r`), for one speed: `(m, ∂v/∂u_r, a)` component by component.
+/// (`m a·∂v/∂u_r`), for one speed, from `(m, ∂v/∂u_r, a)`: the dot products first, then
+/// `m` once on each (on the collected sum, not on every term of `a`).
 fn translation(
     ex: &mut eom_sym::Exprs,
     (mass, partial, acceleration): (Id, &[Id], &[Id]),
@@ -426,14 +443,13 @@ fn translation(
     active: &mut Vec<Id>,
     star: &mut Vec<Id>,
 ) {
-    for ((&pv, &g), &a) in partial.iter().zip(gravity).zip(acceleration) {
-        if ex.is_zero(pv) {
-            continue;
-        }
-        if !ex.is_zero(g) {
-            active.push(ex.canonical_product(&[mass, g, pv]));
-        }
-        star.push(ex.canonical_product(&[mass, a, pv]));
+    let weight = dot(ex, gravity, partial);
+    if !ex.is_zero(weight) {
+        active.push(ex.canonical_product(&[mass, weight]));
+    }
+    let inertia = dot(ex, acceleration, partial);
+    if !ex.is_zero(inertia) {
+        star.push(ex.canonical_product(&[mass, inertia]));
     }
 }
 

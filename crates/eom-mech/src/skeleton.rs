@@ -50,6 +50,12 @@ impl Skeleton {
             return Err(MechError::NoCoordinates);
         }
         let mut sys = system.clone();
+        if form == Form::Canonical {
+            // A canonical derivation makes a few hundred nodes per body (about 600 for one
+            // spatial link): room for them up front.
+            let bodies = system.bodies.len() + system.solids.len();
+            sys.exprs.reserve(512 * bodies.clamp(1, 16));
+        }
         let q: Vec<Symbol> = system.coordinates.iter().map(|c| c.symbol).collect();
         let state = State::velocities(&mut sys.exprs, &q);
         Ok(Skeleton { sys, state, form })

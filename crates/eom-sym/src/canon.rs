@@ -13,7 +13,9 @@
 
 use std::collections::HashMap;
 
-use crate::exprs::FxBuild;
+use smallvec::SmallVec;
+
+use crate::exprs::{FxBuild, Ids};
 use crate::harmonic::Wave;
 use crate::{Exprs, Func, Id, Node};
 
@@ -77,6 +79,16 @@ pub(crate) struct CanonCache {
     holds_call: HashMap<Id, bool, FxBuild>,
     /// Frequencies of arguments and arguments of frequencies.
     pub(crate) harmonic: crate::harmonic::HarmonicCache,
+}
+
+impl CanonCache {
+    /// Room for `additional` more entries in each cache.
+    pub(crate) fn reserve(&mut self, additional: usize) {
+        self.canonical.reserve(additional);
+        self.products.reserve(additional);
+        self.reduced.reserve(additional);
+        self.split.reserve(additional);
+    }
 }
 
 impl Exprs {
@@ -146,15 +158,21 @@ impl Exprs {
         if self.over_budget() {
             return e;
         }
-        let r = match self.node(e).clone() {
+        // (A sum's or product's operands copied to the stack: cloning the node would
+        // allocate.)
+        let operands = match self.node(e) {
+            Node::Add(ts) | Node::Mul(ts) => Ids::from_slice(ts),
+            _ => Ids::new(),
+        };
+        let r = match *self.node(e) {
             Node::Num(_) | Node::Sym(_) => e,
-            Node::Add(ts) => {
-                let ts: Vec<Id> = ts.iter().map(|&t| self.canon_rec(t, mode)).collect();
+            Node::Add(_) => {
+                let ts: Ids = operands.iter().map(|&t| self.canon_rec(t, mode)).collect();
                 self.add(&ts)
             }
-            Node::Mul(fs) => {
+            Node::Mul(_) => {
                 let mut acc = self.one();
-                for &f in fs.iter() {
+                for &f in &operands {
                     let f = self.canon_rec(f, mode);
                     acc = self.expand_product(acc, f, mode);
                 }
@@ -220,9 +238,9 @@ impl Exprs {
     }
 
     /// The terms of a sum, or the expression itself as the only term.
-    fn terms(&self, e: Id) -> crate::exprs::Ids {
+    fn terms(&self, e: Id) -> Ids {
         match self.node(e) {
-            Node::Add(ts) => crate::exprs::Ids::from_slice(ts),
+            Node::Add(ts) => Ids::from_slice(ts),
             _ => smallvec::smallvec![e],
         }
     }
@@ -253,7 +271,7 @@ impl Exprs {
         if ta.len().saturating_mul(tb.len()) > MAX_PRODUCT_TERMS || !self.spend(work) {
             return self.mul2(a, b);
         }
-        let mut out = Vec::with_capacity(ta.len() * tb.len());
+        let mut out: SmallVec<[Id; 32]> = SmallVec::with_capacity(ta.len() * tb.len());
         for &x in &ta {
             for &y in &tb {
                 out.push(self.monomial_product(x, y, mode));
@@ -301,9 +319,9 @@ impl Exprs {
             return r;
         }
         let m = self.mul2(x, y);
-        let factors: Vec<Id> = match self.node(m) {
-            Node::Mul(fs) => fs.to_vec(),
-            Node::Pow(..) => vec![m],
+        let factors: Ids = match self.node(m) {
+            Node::Mul(fs) => Ids::from_slice(fs),
+            Node::Pow(..) => smallvec::smallvec![m],
             _ => return self.reduce(m, mode),
         };
         if !factors.iter().any(|&f| self.is_expandable_sum(f)) {
@@ -380,12 +398,12 @@ impl Exprs {
         if let Some(&r) = self.canon_cache.split.get(&x) {
             return r;
         }
-        let factors: crate::exprs::Ids = match self.node(x) {
-            Node::Mul(fs) => crate::exprs::Ids::from_slice(fs),
+        let factors: Ids = match self.node(x) {
+            Node::Mul(fs) => Ids::from_slice(fs),
             Node::Add(_) => return None,
             _ => smallvec::smallvec![x],
         };
-        let (mut rest, mut trig) = (crate::exprs::Ids::new(), crate::exprs::Ids::new());
+        let (mut rest, mut trig) = (Ids::new(), Ids::new());
         let mut ok = true;
         for f in factors {
             match self.trig_factor(f) {
@@ -448,19 +466,20 @@ impl Exprs {
     }
 
     fn reduce_new(&mut self, m: Id, mode: Mode) -> Id {
-        match self.node(m).clone() {
+        match self.node(m) {
             Node::Add(ts) => {
-                let ts: Vec<Id> = ts.iter().map(|&t| self.reduce(t, mode)).collect();
+                let ts = Ids::from_slice(ts);
+                let ts: Ids = ts.iter().map(|&t| self.reduce(t, mode)).collect();
                 self.add(&ts)
             }
             Node::Pow(..) | Node::Mul(_) | Node::Call(..) => {
-                let factors: Vec<Id> = match self.node(m) {
-                    Node::Mul(fs) => fs.to_vec(),
-                    _ => vec![m],
+                let factors: Ids = match self.node(m) {
+                    Node::Mul(fs) => Ids::from_slice(fs),
+                    _ => smallvec::smallvec![m],
                 };
-                let mut keep = Vec::with_capacity(factors.len());
-                let mut waves = Vec::new();
-                let mut expansions = Vec::new();
+                let mut keep: Ids = SmallVec::with_capacity(factors.len());
+                let mut waves: SmallVec<[(Wave, Id, u32); 4]> = SmallVec::new();
+                let mut expansions: Ids = SmallVec::new();
                 for f in factors {
                     match self.trig_factor(f) {
                         Some((wave, a, k)) if !self.holds_call(a) => waves.push((wave, a, k)),

@@ -102,6 +102,15 @@ impl Exprs {
         self.push_node(hash, node)
     }
 
+    /// Makes room for `additional` more nodes, and as many entries in each cache of the
+    /// canonical form, so that a derivation whose size is known roughly does not grow its
+    /// tables step by step (each step rehashes every entry).
+    pub fn reserve(&mut self, additional: usize) {
+        self.nodes.reserve(additional);
+        self.index.reserve(additional, |&(h, _)| h);
+        self.canon_cache.reserve(additional);
+    }
+
     fn push_node(&mut self, hash: u64, node: Node) -> Id {
         let id = Id(u32::try_from(self.nodes.len()).expect("more than 2^32 expression nodes"));
         self.nodes.push(node);
@@ -346,6 +355,20 @@ impl Exprs {
             };
             return self.intern_list(List::Mul, &factors);
         }
+        if let Node::Add(ts) = self.node(a)
+            && !self.is_grouped(a)
+        {
+            // Each term negated: the order of a sum's terms ignores their coefficients and
+            // no two are alike, so the negated terms are the sum `mul` distributes to.
+            let ts = Ids::from_slice(ts);
+            let negated: Ids = ts.iter().map(|&t| self.neg(t)).collect();
+            let r = self.intern_list(List::Add, &negated);
+            debug_assert_eq!(r, {
+                let m1 = self.minus_one();
+                self.mul(&[m1, a])
+            });
+            return r;
+        }
         let m1 = self.minus_one();
         self.mul(&[m1, a])
     }
@@ -542,6 +565,18 @@ impl Exprs {
     /// is a symbol, a function, or a symbol or function to a number, which `mul` leaves as
     /// they are, and no base occurs in both.
     fn merge_monomials(&mut self, a: Id, b: Id) -> Option<Id> {
+        // A number alone: one leaves the other as it is, and zero is zero (as `mul` folds
+        // them); any other is a coefficient with no factors.
+        let (one, zero) = (self.one(), self.zero());
+        if a == one {
+            return Some(b);
+        }
+        if b == one {
+            return Some(a);
+        }
+        if a == zero || b == zero {
+            return Some(zero);
+        }
         let simple = |ex: &Exprs, f: Id| match ex.node(f) {
             Node::Sym(_) | Node::Call(..) => true,
             Node::Pow(base, e) => ex.is_plain_power(*base, *e),
@@ -556,6 +591,7 @@ impl Exprs {
                     };
                     rest.iter().all(|&f| simple(ex, f)).then(|| (c, SmallVec::from_slice(rest)))
                 }
+                Node::Num(_) => Some((Some(m), SmallVec::new())),
                 _ => simple(ex, m).then(|| (None, smallvec::smallvec![m])),
             }
         };

@@ -51,6 +51,18 @@ impl Q {
     const ONE: Q = Q { n: 1, d: 1 };
 
     fn new(n: i128, d: i128) -> Option<Q> {
+        // Nearly always both fit machine integers: reduced there, without 128-bit division.
+        if let (Ok(n), Ok(d)) = (i64::try_from(n), i64::try_from(d))
+            && n != i64::MIN
+            && d != i64::MIN
+        {
+            if d == 1 {
+                return Some(Q { n, d });
+            }
+            let g = gcd_u64(n.unsigned_abs(), d.unsigned_abs()).max(1) as i64;
+            let (n, d) = if d < 0 { (-n / g, -d / g) } else { (n / g, d / g) };
+            return Some(Q { n, d });
+        }
         let g = gcd(n.unsigned_abs(), d.unsigned_abs()).max(1) as i128;
         let (n, d) = if d < 0 { (-n / g, -d / g) } else { (n / g, d / g) };
         Some(Q { n: i64::try_from(n).ok()?, d: i64::try_from(d).ok()? })
@@ -95,6 +107,25 @@ impl Q {
     }
 }
 
+/// Binary GCD of machine integers.
+fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
+    if a == 0 || b == 0 {
+        return a | b;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
 fn gcd(mut a: u128, mut b: u128) -> u128 {
     while b != 0 {
         (a, b) = (b, a % b);
@@ -132,6 +163,8 @@ pub(crate) enum Wave {
 #[derive(Clone, Debug, Default)]
 struct Series {
     terms: Vec<(Freq, Q, Q)>,
+    /// Where each frequency is in `terms`, once there are more than [`Series::SCAN`] of
+    /// them (a few are found faster by looking at each).
     index: HashMap<Freq, usize, FxBuild>,
 }
 
@@ -142,15 +175,33 @@ impl Series {
         s
     }
 
+    /// The number of terms up to which a frequency is looked up by a scan.
+    const SCAN: usize = 16;
+
+    fn find(&self, f: &Freq) -> Option<usize> {
+        if self.terms.len() <= Series::SCAN {
+            self.terms.iter().position(|t| &t.0 == f)
+        } else {
+            self.index.get(f).copied()
+        }
+    }
+
     fn push(&mut self, f: Freq, c: Q, s: Q) -> Option<()> {
-        match self.index.get(&f) {
-            Some(&k) => {
+        match self.find(&f) {
+            Some(k) => {
                 let t = &mut self.terms[k];
                 t.1 = t.1.add(c)?;
                 t.2 = t.2.add(s)?;
             }
             None => {
-                self.index.insert(f.clone(), self.terms.len());
+                if self.terms.len() == Series::SCAN {
+                    // Past the scan: index every term so far.
+                    self.index =
+                        self.terms.iter().enumerate().map(|(k, t)| (t.0.clone(), k)).collect();
+                }
+                if self.terms.len() >= Series::SCAN {
+                    self.index.insert(f.clone(), self.terms.len());
+                }
                 self.terms.push((f, c, s));
             }
         }
@@ -350,7 +401,11 @@ impl Exprs {
             }
         }
         out.terms.retain(|t| !(t.1.is_zero() && t.2.is_zero()));
-        out.index = out.terms.iter().enumerate().map(|(k, t)| (t.0.clone(), k)).collect();
+        out.index = if out.terms.len() > Series::SCAN {
+            out.terms.iter().enumerate().map(|(k, t)| (t.0.clone(), k)).collect()
+        } else {
+            HashMap::default()
+        };
         Some(out)
     }
 
