@@ -126,6 +126,7 @@ pub(crate) fn solid_terms(
         .iter()
         .map(|b| {
             let velocity = b.position.map(|p| {
+                let p = form.of(ex, p);
                 let v = ex.dt(p);
                 form.of(ex, v)
             });

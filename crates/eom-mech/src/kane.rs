@@ -290,9 +290,9 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         minus_star.push(star_at_rest);
         let minus_star = ex.add(&minus_star);
         let fr_star = ex.neg(minus_star);
-        // F_r + F_r* = 0 is M u̇ = F with F_r = (F_r + F_r*) at u̇ = 0.
-        let f_r = ex.sub(fr, star_at_rest);
-        forcing.push(ex.canonical(f_r));
+        // F_r + F_r* = 0 is M u̇ = F with F_r = (F_r + F_r*) at u̇ = 0 (a sum of canonical
+        // sums, canonical as it is: `add` collects like terms).
+        forcing.push(ex.sub(fr, star_at_rest));
         if free_of(ex, fr, &rates) != fr {
             // A load that holds an acceleration: the row is the residual's, as it stands.
             rows_from_loads.push((r, ex.sub(minus_star, fr)));

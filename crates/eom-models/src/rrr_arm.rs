@@ -301,23 +301,23 @@ pub mod rrr_arm {
             let t6 = dot_q_1 * dot_q_1;
             let t7 = d * d;
             let t8 = l_2 * l_2;
-            let t9 = k::<F>(0.5) * dot_q_3;
-            let t10 = (k::<F>(2.0) * q_2 + q_3).cos();
-            let t11 = k::<F>(0.25) * t8 * m_2;
-            let t12 = t8 * m_3;
-            let t13 = k::<F>(0.25) * l_3 * l_3 * m_3;
-            let t14 = k::<F>(0.5) * dot_q_2 + t9;
+            let t9 = (k::<F>(2.0) * q_2 + q_3).cos();
+            let t10 = k::<F>(0.25) * t8 * m_2;
+            let t11 = t8 * m_3;
+            let t12 = k::<F>(0.25) * l_3 * l_3 * m_3;
+            let t13 = k::<F>(0.5) * dot_q_3;
+            let t14 = k::<F>(0.5) * dot_q_2 + t13;
             k::<F>(0.5) * d * l_2 * t0 * dot_q_1 * dot_q_2 * (m_2 + k::<F>(2.0) * m_3)
                 + l_3 * m_3
                     * (d * t4 * dot_q_1 * t14
                         + l_2
                             * (t2 * (k::<F>(0.25) * t6 + dot_q_2 * t14)
-                                + k::<F>(0.25) * t10 * t6))
-                + k::<F>(0.5) * t1 * t1 * t6 * (J_2 - J_2a + t11 + t12)
-                + k::<F>(0.5) * t5 * t5 * t6 * (J_3 - J_3a + t13)
+                                + k::<F>(0.25) * t9 * t6))
+                + k::<F>(0.5) * t1 * t1 * t6 * (J_2 - J_2a + t10 + t11)
+                + k::<F>(0.5) * t5 * t5 * t6 * (J_3 - J_3a + t12)
                 + k::<F>(0.5) * t6 * (J_1 + J_2a + J_3a + t7 * m_2 + t7 * m_3)
-                + k::<F>(0.5) * dot_q_2 * dot_q_2 * (J_2 + J_3 + t11 + t12 + t13)
-                + dot_q_3 * (J_3 + t13) * (dot_q_2 + t9)
+                + k::<F>(0.5) * dot_q_2 * dot_q_2 * (J_2 + J_3 + t10 + t11 + t12)
+                + dot_q_3 * (J_3 + t12) * (dot_q_2 + t13)
         }
         /// The potential energy `Π`:
         ///

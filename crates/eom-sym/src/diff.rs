@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use crate::exprs::FxBuild;
+use crate::exprs::{FxBuild, Ids};
 use crate::{Exprs, Func, Id, Node, Symbol, SymbolKind};
 
 impl Exprs {
@@ -147,21 +147,27 @@ impl Exprs {
         if let Some(&d) = memo.get(&e) {
             return d;
         }
-        let d = match self.node(e).clone() {
+        // (A sum's or product's operands copied to the stack: cloning the node would
+        // allocate.)
+        let operands = match self.node(e) {
+            Node::Add(ts) | Node::Mul(ts) => Ids::from_slice(ts),
+            _ => Ids::new(),
+        };
+        let d = match *self.node(e) {
             Node::Num(_) => self.zero(),
             Node::Sym(s) => leaf(self, s),
-            Node::Add(ts) => {
-                let ds: Vec<Id> = ts.iter().map(|&t| self.derive(t, memo, leaf)).collect();
+            Node::Add(_) => {
+                let ds: Ids = operands.iter().map(|&t| self.derive(t, memo, leaf)).collect();
                 self.add(&ds)
             }
-            Node::Mul(fs) => {
-                let ds: Vec<Id> = fs.iter().map(|&f| self.derive(f, memo, leaf)).collect();
-                let mut terms = Vec::new();
+            Node::Mul(_) => {
+                let ds: Ids = operands.iter().map(|&f| self.derive(f, memo, leaf)).collect();
+                let mut terms: Ids = Ids::new();
                 for (i, &di) in ds.iter().enumerate() {
                     if self.is_zero(di) {
                         continue;
                     }
-                    let mut factors: Vec<Id> = fs.to_vec();
+                    let mut factors = operands.clone();
                     factors[i] = di;
                     terms.push(self.mul(&factors));
                 }

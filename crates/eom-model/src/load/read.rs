@@ -25,8 +25,13 @@ pub(super) struct UnknownKey {
 /// tried again, so that a misspelt key does not hide the model's other problems.
 pub(super) fn parse_raw(source: &str) -> Result<(RawModel, Vec<UnknownKey>), Vec<Diagnostic>> {
     use serde::Deserialize;
-    let mut table =
-        toml::de::DeTable::parse(source).map_err(|e| vec![toml_diagnostic(source, &e)])?;
+    let parse = || toml::de::DeTable::parse(source).map_err(|e| vec![toml_diagnostic(source, &e)]);
+    // A well-formed model is read once, from the table itself; only a model with an error
+    // is read again (from a new parse, as the first reading took the table) to find it.
+    if let Ok(raw) = RawModel::deserialize(toml::de::Deserializer::from(parse()?)) {
+        return Ok((raw, Vec::new()));
+    }
+    let mut table = parse()?;
     let mut unknown: Vec<UnknownKey> = Vec::new();
     loop {
         let e = match RawModel::deserialize(toml::de::Deserializer::from(table.clone())) {
