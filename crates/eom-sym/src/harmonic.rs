@@ -141,7 +141,10 @@ fn lcm(a: u128, b: u128) -> Option<u128> {
 /// coefficients, the constant first and then in the order of the terms of a sum (see
 /// `Exprs::cmp_rest`).
 #[derive(Clone, PartialEq, Eq, Hash, Debug)]
-pub(crate) struct Freq(pub(crate) Box<[(Id, Q)]>);
+pub(crate) struct Freq(pub(crate) FreqTerms);
+
+/// A frequency's atoms and coefficients, on the stack for the few of an angle sum.
+pub(crate) type FreqTerms = smallvec::SmallVec<[(Id, Q); 4]>;
 
 impl Freq {
     /// The atoms and their coefficients as rationals.
@@ -171,7 +174,7 @@ struct Series {
 impl Series {
     fn constant(c: Q) -> Series {
         let mut s = Series::default();
-        s.push(Freq(Box::new([])), c, Q::ZERO);
+        s.push(Freq(FreqTerms::new()), c, Q::ZERO);
         s
     }
 
@@ -229,7 +232,7 @@ impl Exprs {
             Node::Add(ts) => ts.to_vec(),
             _ => vec![arg],
         };
-        let mut out: Vec<(Id, Q)> = Vec::with_capacity(terms.len());
+        let mut out: FreqTerms = FreqTerms::with_capacity(terms.len());
         let mut fits = true;
         for t in terms {
             let (atom, c) = match self.node(t) {
@@ -243,7 +246,7 @@ impl Exprs {
         }
         let f = fits.then(|| {
             self.sort_freq(&mut out);
-            Freq(out.into_boxed_slice())
+            Freq(out)
         });
         self.canon_cache.harmonic.freq.insert(arg, f.clone());
         f
@@ -270,7 +273,7 @@ impl Exprs {
     /// `f ± g`, in order; `None` on overflow.
     fn combine(&self, f: &Freq, g: &Freq, negate: bool) -> Option<Freq> {
         use std::cmp::Ordering;
-        let mut out: Vec<(Id, Q)> = Vec::with_capacity(f.0.len() + g.0.len());
+        let mut out: FreqTerms = FreqTerms::with_capacity(f.0.len() + g.0.len());
         let (mut i, mut j) = (0, 0);
         while i < f.0.len() || j < g.0.len() {
             let take = if i == f.0.len() {
@@ -302,7 +305,7 @@ impl Exprs {
                 }
             }
         }
-        Some(Freq(out.into_boxed_slice()))
+        Some(Freq(out))
     }
 
     /// `f` with its first non-constant coefficient positive, and whether it was negated
@@ -311,8 +314,8 @@ impl Exprs {
         let lead = f.0.iter().find(|(a, _)| self.as_num(*a).is_none()).or(f.0.first());
         match lead {
             Some((_, r)) if r.is_negative() => {
-                let neg: Vec<(Id, Q)> = f.0.iter().map(|&(a, r)| (a, r.neg())).collect();
-                (Freq(neg.into_boxed_slice()), true)
+                let neg: FreqTerms = f.0.iter().map(|&(a, r)| (a, r.neg())).collect();
+                (Freq(neg), true)
             }
             _ => (f, false),
         }
@@ -347,8 +350,8 @@ impl Exprs {
             });
         }
         let j = j.unwrap_or(Q::ONE);
-        let g: Option<Vec<(Id, Q)>> = f.0.iter().map(|&(a, r)| Some((a, r.div(j)?))).collect();
-        Some((Freq(g?.into_boxed_slice()), j))
+        let g: Option<FreqTerms> = f.0.iter().map(|&(a, r)| Some((a, r.div(j)?))).collect();
+        Some((Freq(g?), j))
     }
 
     /// The Fourier series of `cos f` or `sin f` for a canonical argument `arg`.
