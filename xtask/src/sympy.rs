@@ -23,6 +23,9 @@
 //! size in turn and prints them side by side; a convention whose SymPy run timed out is
 //! not run at larger sizes.
 //!
+//! Both times are the fastest of several runs: eom's of up to 100 in its process, SymPy's
+//! of three fresh processes where one takes under 10 s (one otherwise).
+//!
 //! Needs `python3` with SymPy (`pip install sympy`); says so and fails without it.
 
 use std::io::{BufRead, BufReader};
@@ -119,6 +122,39 @@ fn sympy(
     Ok(outcome)
 }
 
+/// SymPy runs that finish within this are repeated (see [`fastest_sympy`]).
+const REPEAT_BELOW_S: f64 = 10.0;
+
+/// How many SymPy processes a size that finishes quickly gets.
+const SYMPY_RUNS: usize = 3;
+
+/// [`sympy`], repeated in fresh processes where it finishes within [`REPEAT_BELOW_S`]
+/// ([`SYMPY_RUNS`] in all) and the fastest derivation kept: eom's time is the fastest of
+/// its runs too, and one short Python run on a shared machine varies by half (60 to
+/// 130 ms for the one-link spatial chain in one day).
+fn fastest_sympy(
+    script: &Path,
+    links: usize,
+    base: &str,
+    angles: &str,
+    method: &str,
+    limit: Duration,
+) -> Result<Outcome> {
+    let first = sympy(script, links, base, angles, method, limit)?;
+    let Outcome::Done { derive_s, cse_ops } = first else { return Ok(first) };
+    let mut best = derive_s;
+    if best < REPEAT_BELOW_S {
+        for _ in 1..SYMPY_RUNS {
+            if let Outcome::Done { derive_s, .. } =
+                sympy(script, links, base, angles, method, limit)?
+            {
+                best = best.min(derive_s);
+            }
+        }
+    }
+    Ok(Outcome::Done { derive_s: best, cse_ops })
+}
+
 /// One size in one convention, as table cells: eom's derive time, SymPy's, their ratio,
 /// eom's rhs operations, SymPy's count after `cse()`, and their ratio.
 struct Cells {
@@ -182,7 +218,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
                 None => {
                     let (what, limit_s) = (bench.convention(), limit.as_secs_f64());
                     eprintln!("n = {n}, {angles} {what}: SymPy (limit {limit_s} s)…");
-                    sympy(&script, n, &bench.base, angles, &bench.method, limit)?
+                    fastest_sympy(&script, n, &bench.base, angles, &bench.method, limit)?
                 }
             };
             if matches!(theirs, Outcome::TimedOut) && gave_up[c].is_none() {
@@ -198,7 +234,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         format!("--base {} --angles {}", bench.base, bench.angles_name())
     };
     println!(
-        "`cargo xtask bench-sympy {command} --method {}` — {header}; SymPy {version}, limit {} s per size.\n",
+        "`cargo xtask bench-sympy {command} --method {}` — {header}; SymPy {version}, limit {} s per size; the fastest of {SYMPY_RUNS} SymPy processes where one takes under {REPEAT_BELOW_S} s, and of eom's runs in one process.\n",
         bench.method,
         limit.as_secs_f64()
     );
