@@ -70,6 +70,8 @@ pub(crate) struct CanonCache {
     trig: HashMap<(Func, Id), Id, FxBuild>,
     /// Products of two terms in form, the smaller id first.
     products: HashMap<(Id, Id, Mode), Id, FxBuild>,
+    /// Products of the rests of two monomials (see `Exprs::rests_product`).
+    rests: HashMap<(Id, Id), Id, FxBuild>,
     /// Monomials with their sines and cosines in form.
     reduced: HashMap<Id, Id, FxBuild>,
     /// Monomials in form split into their trigonometric part and the rest (see
@@ -364,7 +366,7 @@ impl Exprs {
         }
         // The rests hold no sine or cosine, but powers of one base may meet in a sum
         // (`√s · √s`), which the general path multiplies out.
-        let p = self.mul2(px, py);
+        let p = self.rests_product(px, py);
         let sum = match self.node(p) {
             Node::Mul(fs) => fs.iter().any(|&f| self.is_expandable_sum(f)),
             _ => self.is_expandable_sum(p),
@@ -379,6 +381,18 @@ impl Exprs {
         }
         let t = self.monomial_product(tx, ty, Mode::Canonical);
         Some(self.expand_product(p, t, Mode::Expand))
+    }
+
+    /// `px · py` for the rests of two monomials (`trig_split`), memoized: the same few
+    /// parameters and rates recur in the rests of a model's monomials.
+    fn rests_product(&mut self, px: Id, py: Id) -> Id {
+        let key = if px <= py { (px, py) } else { (py, px) };
+        if let Some(&r) = self.canon_cache.rests.get(&key) {
+            return r;
+        }
+        let r = self.mul2(px, py);
+        self.canon_cache.rests.insert(key, r);
+        r
     }
 
     /// Whether a factor is a sine or cosine, or a power of one.
