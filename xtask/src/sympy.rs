@@ -128,26 +128,17 @@ const REPEAT_BELOW_S: f64 = 10.0;
 /// How many SymPy processes a size that finishes quickly gets.
 const SYMPY_RUNS: usize = 3;
 
-/// [`sympy`], repeated in fresh processes where it finishes within [`REPEAT_BELOW_S`]
-/// ([`SYMPY_RUNS`] in all) and the fastest derivation kept: eom's time is the fastest of
-/// its runs too, and one short Python run on a shared machine varies by half (60 to
-/// 130 ms for the one-link spatial chain in one day).
-fn fastest_sympy(
-    script: &Path,
-    links: usize,
-    base: &str,
-    angles: &str,
-    method: &str,
-    limit: Duration,
-) -> Result<Outcome> {
-    let first = sympy(script, links, base, angles, method, limit)?;
+/// A SymPy run ([`sympy`]), repeated in fresh processes where it finishes within
+/// [`REPEAT_BELOW_S`] ([`SYMPY_RUNS`] in all) and the fastest derivation kept: eom's time
+/// is the fastest of its runs too, and one short Python run on a shared machine varies by
+/// half (60 to 130 ms for the one-link spatial chain in one day).
+fn fastest_sympy(run: impl Fn() -> Result<Outcome>) -> Result<Outcome> {
+    let first = run()?;
     let Outcome::Done { derive_s, cse_ops } = first else { return Ok(first) };
     let mut best = derive_s;
     if best < REPEAT_BELOW_S {
         for _ in 1..SYMPY_RUNS {
-            if let Outcome::Done { derive_s, .. } =
-                sympy(script, links, base, angles, method, limit)?
-            {
+            if let Outcome::Done { derive_s, .. } = run()? {
                 best = best.min(derive_s);
             }
         }
@@ -218,7 +209,8 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
                 None => {
                     let (what, limit_s) = (bench.convention(), limit.as_secs_f64());
                     eprintln!("n = {n}, {angles} {what}: SymPy (limit {limit_s} s)…");
-                    fastest_sympy(&script, n, &bench.base, angles, &bench.method, limit)?
+                    let (base, method) = (&bench.base, &bench.method);
+                    fastest_sympy(|| sympy(&script, n, base, angles, method, limit))?
                 }
             };
             if matches!(theirs, Outcome::TimedOut) && gave_up[c].is_none() {

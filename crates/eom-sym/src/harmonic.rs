@@ -59,7 +59,7 @@ impl Q {
             if d == 1 {
                 return Some(Q { n, d });
             }
-            let g = gcd_u64(n.unsigned_abs(), d.unsigned_abs()).max(1) as i64;
+            let g = crate::number::gcd_u64(n.unsigned_abs(), d.unsigned_abs()).max(1) as i64;
             let (n, d) = if d < 0 { (-n / g, -d / g) } else { (n / g, d / g) };
             return Some(Q { n, d });
         }
@@ -104,25 +104,6 @@ impl Q {
         let n = gcd(self.n.unsigned_abs().into(), o.n.unsigned_abs().into());
         let d = lcm(self.d.unsigned_abs().into(), o.d.unsigned_abs().into())?;
         Q::new(i128::try_from(n).ok()?, i128::try_from(d).ok()?)
-    }
-}
-
-/// Binary GCD of machine integers.
-fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
-    if a == 0 || b == 0 {
-        return a | b;
-    }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
-    loop {
-        b >>= b.trailing_zeros();
-        if a > b {
-            std::mem::swap(&mut a, &mut b);
-        }
-        b -= a;
-        if b == 0 {
-            return a << shift;
-        }
     }
 }
 
