@@ -10,6 +10,10 @@
 //! Arguments: the joint (`two-axis` or `spherical`), the repetitions (each run's
 //! nanoseconds printed to stderr when more than one) and the links.
 
+/// The allocator of the `eom` binary and of `eom-bench`.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() {
     let mut args = std::env::args().skip(1);
     let joint = match args.next().as_deref() {

@@ -22,6 +22,11 @@ use std::time::Duration;
 use anyhow::{Context, Result, bail};
 use eom_mech::chain::{Angles, Base};
 
+/// The allocator of the `eom` binary, so that the figures are the product's (ARCHITECTURE.md,
+/// "mimalloc in the binaries").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     match run() {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,6 +5,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// mimalloc: the symbolic core builds and drops many small lists (ARCHITECTURE.md,
+/// "mimalloc in the binaries"). `eom serve` starts its workers with no arena reserved ahead,
+/// so that their address-space limit holds.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod animate;
 mod codegen;
 mod control_study;

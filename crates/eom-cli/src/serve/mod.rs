@@ -294,6 +294,10 @@ fn run_worker(state: &State, request: &Value) -> Result<Value, String> {
             "--cpu-seconds",
             &cpu.to_string(),
         ])
+        // mimalloc reserves 1 GiB of address space at its first allocation unless told
+        // not to, and what it hands out of that reservation escapes the worker's limit
+        // (set after the reservation): with none, every segment is its own mapping.
+        .env("MIMALLOC_ARENA_RESERVE", "0")
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
