@@ -1,7 +1,7 @@
 //! Checks every derivation's result must pass: M symmetric, every coordinate moving some
 //! mass, and M positive definite at the model's parameter values.
 
-use eom_sym::{Exprs, Symbol};
+use eom_sym::{Evaluator, Symbol};
 
 use crate::{Equations, MechError};
 
@@ -31,12 +31,17 @@ pub(crate) fn check(eq: &Equations) -> Result<(), MechError> {
     // where the chance of landing on such a set is nil; so is one with declared speeds,
     // whose `M = Wᵀ M W` is singular wherever its kinematic equations are.
     let first = usize::from(eq.system.is_spatial() || !eq.system.speeds.is_empty());
+    // All entries in one evaluation, found once: they share subexpressions, and one walk
+    // of the DAG serves every configuration.
+    let n = eq.dof();
+    let all: Vec<eom_sym::Id> = eq.mass_matrix.iter().flatten().copied().collect();
+    let entries = ex.evaluator(&all);
     for sample in first..SAMPLES {
         let values: Vec<f64> = coords
             .iter()
             .map(|_| if sample == 0 { 0.0 } else { -3.0 + 6.0 * next_unit(&mut seed) })
             .collect();
-        let m = numeric_mass_matrix(eq, ex, &coords, &values)?;
+        let m = numeric_mass_matrix(eq, &entries, n, &coords, &values)?;
         if !cholesky_ok(&m) {
             let at = eq
                 .system
@@ -52,9 +57,11 @@ pub(crate) fn check(eq: &Equations) -> Result<(), MechError> {
     Ok(())
 }
 
+/// `M` at the coordinates' `values` (and the parameters' values), from its `n × n` entries.
 fn numeric_mass_matrix(
     eq: &Equations,
-    ex: &Exprs,
+    entries: &Evaluator,
+    n: usize,
     coords: &[Symbol],
     values: &[f64],
 ) -> Result<Vec<Vec<f64>>, MechError> {
@@ -65,11 +72,7 @@ fn numeric_mass_matrix(
             .map(|i| values[i])
             .or_else(|| eq.system.parameter_value(s))
     };
-    // All entries in one evaluation: they share subexpressions, and one walk of the DAG
-    // instead of one per row.
-    let n = eq.dof();
-    let all: Vec<eom_sym::Id> = eq.mass_matrix.iter().flatten().copied().collect();
-    let values = ex.eval_many(&all, &lookup)?;
+    let values = entries.eval(&lookup)?;
     Ok(values.chunks(n.max(1)).map(<[f64]>::to_vec).collect())
 }
 

@@ -46,6 +46,7 @@ mod text;
 pub use canon::Budget;
 pub use equiv::{Equivalence, Method};
 pub use error::SymError;
+pub use eval::Evaluator;
 pub use exprs::Exprs;
 pub use latex::name_to_latex;
 pub use node::{Func, Id, Node};
