@@ -51,10 +51,10 @@ impl Skeleton {
         }
         let mut sys = system.clone();
         if form == Form::Canonical {
-            // A canonical derivation makes a few hundred nodes per body (about 600 for one
-            // spatial link): room for them up front.
+            // A canonical derivation makes hundreds of nodes per body (about 500 for one
+            // two-axis spatial link, 1000 for a spherical one): room for them up front.
             let bodies = system.bodies.len() + system.solids.len();
-            sys.exprs.reserve(512 * bodies.clamp(1, 16));
+            sys.exprs.reserve(1024 * bodies.clamp(1, 16));
         }
         let q: Vec<Symbol> = system.coordinates.iter().map(|c| c.symbol).collect();
         let state = State::velocities(&mut sys.exprs, &q);

@@ -19,6 +19,9 @@ pub(crate) type Ids = SmallVec<[Id; 8]>;
 #[derive(Debug, Clone)]
 pub struct Exprs {
     nodes: Vec<Node>,
+    /// Each node's order key ([`Exprs::order_key`]), by id: where two differ, they are the
+    /// canonical order of the two nodes, and [`Exprs::cmp`] need not walk them.
+    keys: Vec<u64>,
     /// The id of every node, found by the node's hash: each node is stored once, in
     /// `nodes`, and the table holds only ids.
     index: hashbrown::HashTable<(u64, Id)>,
@@ -43,6 +46,7 @@ impl Exprs {
     pub fn new() -> Exprs {
         let mut exprs = Exprs {
             nodes: Vec::new(),
+            keys: Vec::new(),
             index: hashbrown::HashTable::new(),
             symbols: Vec::new(),
             symbol_rank: Vec::new(),
@@ -107,12 +111,15 @@ impl Exprs {
     /// tables step by step (each step rehashes every entry).
     pub fn reserve(&mut self, additional: usize) {
         self.nodes.reserve(additional);
+        self.keys.reserve(additional);
         self.index.reserve(additional, |&(h, _)| h);
         self.canon_cache.reserve(additional);
     }
 
     fn push_node(&mut self, hash: u64, node: Node) -> Id {
         let id = Id(u32::try_from(self.nodes.len()).expect("more than 2^32 expression nodes"));
+        let key = self.order_key(&node);
+        self.keys.push(key);
         self.nodes.push(node);
         // The table keeps each node's hash, so growing it never touches the nodes.
         self.index.insert_unique(hash, (hash, id), |&(h, _)| h);
@@ -602,6 +609,12 @@ impl Exprs {
             _ => f,
         };
         let mut out: Ids = SmallVec::with_capacity(fa.len() + fb.len() + 1);
+        // The coefficient's place, filled (or given up) below, so that it is not inserted
+        // in front of the factors afterwards.
+        let coefficient_first = ca.is_some() || cb.is_some();
+        if coefficient_first {
+            out.push(Id(0));
+        }
         let (mut i, mut j) = (0, 0);
         while i < fa.len() && j < fb.len() {
             match self.cmp(base(self, fa[i]), base(self, fb[j])) {
@@ -637,8 +650,10 @@ impl Exprs {
                 }
             }
         }
-        out.extend_from_slice(&fa[i..]);
-        out.extend_from_slice(&fb[j..]);
+        // One by one: a few ids each, where `extend_from_slice` calls `memcpy`.
+        for &f in fa[i..].iter().chain(&fb[j..]) {
+            out.push(f);
+        }
         let coef = match (ca, cb) {
             (None, None) => None,
             (Some(c), None) | (None, Some(c)) => Some(c),
@@ -651,8 +666,12 @@ impl Exprs {
                 }
             }
         };
-        if let Some(c) = coef {
-            out.insert(0, c);
+        match coef {
+            Some(c) => out[0] = c,
+            None if coefficient_first => {
+                out.remove(0);
+            }
+            None => {}
         }
         Some(match out.len() {
             0 => self.one(),
@@ -947,6 +966,60 @@ impl Exprs {
         if a == b {
             return Ordering::Equal;
         }
+        let (ka, kb) = (self.keys[a.index()], self.keys[b.index()]);
+        if ka != kb {
+            debug_assert_eq!(ka.cmp(&kb), self.cmp_walk(a, b), "the order keys follow cmp");
+            return ka.cmp(&kb);
+        }
+        self.cmp_walk(a, b)
+    }
+
+    /// A key of `node` monotone in the canonical order ([`Exprs::cmp`]): `cmp(a, b)` is
+    /// `Less` wherever `key(a) < key(b)`, so two nodes whose keys differ are ordered by
+    /// their keys, and only equal keys need the walk. The top three bits are the node's
+    /// class (the rank `cmp` orders by first); below them what `cmp` compares next, as far
+    /// as it fits: a symbol's name (its first seven bytes) and derivative order, a
+    /// function's name and then its argument's key, a power's base's key, a sum's or
+    /// product's first operand's key (a key cut short stays monotone). A number's rests
+    /// at its class: its key never decides.
+    fn order_key(&self, node: &Node) -> u64 {
+        let class = |c: u64| c << 61;
+        let below = |id: &Id, shift: u32| self.keys[id.index()] >> shift;
+        match node {
+            Node::Num(_) => class(0),
+            Node::Sym(s) => {
+                let (name, order) = self.symbol_key(*s);
+                let derivative = matches!(
+                    self.symbol_kind(*s),
+                    SymbolKind::Derivative { .. } | SymbolKind::Speed
+                );
+                let mut prefix = 0u64;
+                for (k, &byte) in name.as_bytes().iter().take(7).enumerate() {
+                    prefix |= u64::from(byte) << (8 * (6 - k));
+                }
+                // The order counts only between equal names: one longer than its prefix
+                // sorts after every name that is the prefix itself, whatever the order.
+                let order = if name.len() > 7 { 31 } else { u64::from(order.min(31)) };
+                class(if derivative { 3 } else { 1 }) | prefix << 5 | order
+            }
+            Node::Call(f, x) => {
+                let f = match f {
+                    Func::Cos => 0,
+                    Func::Exp => 1,
+                    Func::Ln => 2,
+                    Func::Sin => 3,
+                    Func::Tan => 4,
+                };
+                class(2) | f << 58 | below(x, 6)
+            }
+            Node::Pow(b, _) => class(4) | below(b, 3),
+            Node::Mul(xs) => class(5) | below(&xs[0], 3),
+            Node::Add(xs) => class(6) | below(&xs[0], 3),
+        }
+    }
+
+    /// [`Exprs::cmp`] by walking the two nodes.
+    fn cmp_walk(&self, a: Id, b: Id) -> Ordering {
         let (na, nb) = (self.node(a), self.node(b));
         // Factors read as one writes them: number, parameters, coordinates, functions of
         // them, then velocities and accelerations: `2*l*m*cos(phi)*dot(phi)`.
