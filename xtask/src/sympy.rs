@@ -23,8 +23,9 @@
 //! size in turn and prints them side by side; a convention whose SymPy run timed out is
 //! not run at larger sizes.
 //!
-//! Both times are the fastest of several runs: eom's of up to 100 in its process, SymPy's
-//! of three fresh processes where one takes under 10 s (one otherwise).
+//! Both times are the fastest of several runs: eom's of up to 1000 in its process (within
+//! its budget; `eom_bench::DERIVE_RUNS`), SymPy's of three fresh processes where one takes
+//! under 10 s (one otherwise).
 //!
 //! Needs `python3` with SymPy (`pip install sympy`); says so and fails without it.
 

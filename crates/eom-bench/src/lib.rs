@@ -123,6 +123,12 @@ pub fn thread_cpu() -> f64 {
         .map_or(f64::NAN, |ns| ns * 1e-9)
 }
 
+/// The most runs of loading and of deriving that [`time`] makes (within its budget): at one
+/// link about 0.2–0.4 s of runs, the window SymPy's three processes span in
+/// `cargo xtask bench-sympy`, so that each side's fastest run is looked for over about as
+/// long a stretch of a shared machine.
+pub const DERIVE_RUNS: usize = 1000;
+
 /// Runs `f` until `budget` is spent (at least once, at most `max` times) and returns its
 /// seconds and the last result: wall clock of the fastest run, and CPU time per run
 /// averaged over the runs (the kernel counts CPU time in scheduler ticks of a few
@@ -172,10 +178,10 @@ pub fn measure_by(
     method: eom_mech::Method,
 ) -> Result<Measurement> {
     let (print, text) = time(budget, 100, || model_file_in(links, base, angles))?;
-    let (load, sys) = time(budget, 100, || {
+    let (load, sys) = time(budget, DERIVE_RUNS, || {
         eom_model::load_str(&text, "chain.toml").map_err(|e| anyhow::anyhow!("{e}"))
     })?;
-    let (derive_timing, eq) = time(budget, 100, || derive_by(&sys, method))
+    let (derive_timing, eq) = time(budget, DERIVE_RUNS, || derive_by(&sys, method))
         .with_context(|| format!("deriving the {links}-link chain in {} angles", angles.name()))?;
     let (codegen, (source, stats), codegen_jac) = generate_timed(&eq, budget, jacobians)?;
     let ex = &eq.system.exprs;

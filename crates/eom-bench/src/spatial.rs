@@ -20,10 +20,10 @@ pub fn measure(
     method: eom_mech::Method,
 ) -> Result<serde_json::Value> {
     let (print, text) = time(budget, 100, || Ok(eom_model::spatial_chain_file(links, joint)))?;
-    let (load, sys) = time(budget, 100, || {
+    let (load, sys) = time(budget, crate::DERIVE_RUNS, || {
         eom_model::load_str(&text, "chain.toml").map_err(|e| anyhow::anyhow!("{e}"))
     })?;
-    let (derive, eq) = time(budget, 100, || derive_by(&sys, method))?;
+    let (derive, eq) = time(budget, crate::DERIVE_RUNS, || derive_by(&sys, method))?;
     let (codegen, (source, stats), codegen_jac) = generate_timed(&eq, budget, jacobians)?;
     let tape = eom_tape::TapeModel::new(&eq)?;
     let x: Vec<f64> = (0..tape.n_states()).map(|k| 0.05 + 0.01 * k as f64).collect();
