@@ -124,7 +124,7 @@ pub fn thread_cpu() -> f64 {
 }
 
 /// The most runs of loading and of deriving that [`time`] makes (within its budget): at one
-/// link about 0.2–0.4 s of runs, the window SymPy's three processes span in
+/// link about 0.15–0.4 s of runs, the window SymPy's three processes span in
 /// `cargo xtask bench-sympy`, so that each side's fastest run is looked for over about as
 /// long a stretch of a shared machine.
 pub const DERIVE_RUNS: usize = 1000;

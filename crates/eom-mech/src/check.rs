@@ -33,7 +33,6 @@ pub(crate) fn check(eq: &Equations) -> Result<(), MechError> {
     let first = usize::from(eq.system.is_spatial() || !eq.system.speeds.is_empty());
     // All entries in one evaluation, found once: they share subexpressions, and one walk
     // of the DAG serves every configuration.
-    let n = eq.dof();
     let all: Vec<eom_sym::Id> = eq.mass_matrix.iter().flatten().copied().collect();
     let entries = ex.evaluator(&all);
     for sample in first..SAMPLES {
@@ -41,7 +40,7 @@ pub(crate) fn check(eq: &Equations) -> Result<(), MechError> {
             .iter()
             .map(|_| if sample == 0 { 0.0 } else { -3.0 + 6.0 * next_unit(&mut seed) })
             .collect();
-        let m = numeric_mass_matrix(eq, &entries, n, &coords, &values)?;
+        let m = numeric_mass_matrix(eq, &entries, &coords, &values)?;
         if !cholesky_ok(&m) {
             let at = eq
                 .system
@@ -57,11 +56,10 @@ pub(crate) fn check(eq: &Equations) -> Result<(), MechError> {
     Ok(())
 }
 
-/// `M` at the coordinates' `values` (and the parameters' values), from its `n × n` entries.
+/// `M` at the coordinates' `values` (and the parameters' values), from its entries.
 fn numeric_mass_matrix(
     eq: &Equations,
     entries: &Evaluator,
-    n: usize,
     coords: &[Symbol],
     values: &[f64],
 ) -> Result<Vec<Vec<f64>>, MechError> {
@@ -73,7 +71,7 @@ fn numeric_mass_matrix(
             .or_else(|| eq.system.parameter_value(s))
     };
     let values = entries.eval(&lookup)?;
-    Ok(values.chunks(n.max(1)).map(<[f64]>::to_vec).collect())
+    Ok(values.chunks(eq.dof().max(1)).map(<[f64]>::to_vec).collect())
 }
 
 /// Whether the symmetric matrix `m` has a Cholesky factor (is positive definite).

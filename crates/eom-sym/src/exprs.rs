@@ -1002,16 +1002,7 @@ impl Exprs {
                 let order = if name.len() > 7 { 31 } else { u64::from(order.min(31)) };
                 class(if derivative { 3 } else { 1 }) | prefix << 5 | order
             }
-            Node::Call(f, x) => {
-                let f = match f {
-                    Func::Cos => 0,
-                    Func::Exp => 1,
-                    Func::Ln => 2,
-                    Func::Sin => 3,
-                    Func::Tan => 4,
-                };
-                class(2) | f << 58 | below(x, 6)
-            }
+            Node::Call(f, x) => class(2) | f.name_rank() << 58 | below(x, 6),
             Node::Pow(b, _) => class(4) | below(b, 3),
             Node::Mul(xs) => class(5) | below(&xs[0], 3),
             Node::Add(xs) => class(6) | below(&xs[0], 3),

@@ -41,6 +41,18 @@ impl Func {
             Func::Ln => "ln",
         }
     }
+    /// The function's place among the functions in the order of their names (`cos`, `exp`,
+    /// `ln`, `sin`, `tan`), the order in which [`crate::Exprs::cmp`] puts calls of two.
+    pub(crate) fn name_rank(self) -> u64 {
+        match self {
+            Func::Cos => 0,
+            Func::Exp => 1,
+            Func::Ln => 2,
+            Func::Sin => 3,
+            Func::Tan => 4,
+        }
+    }
+
     /// The function with that name, if any (`sqrt` is a power, not a `Func`).
     pub fn from_name(name: &str) -> Option<Func> {
         Some(match name {
@@ -70,4 +82,23 @@ pub enum Node {
     Pow(Id, Id),
     /// A function applied to an argument.
     Call(Func, Id),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Func;
+
+    #[test]
+    fn functions_rank_in_the_order_of_their_names() {
+        let all = [Func::Sin, Func::Cos, Func::Tan, Func::Exp, Func::Ln];
+        for f in all {
+            for g in all {
+                assert_eq!(
+                    f.name_rank().cmp(&g.name_rank()),
+                    f.name().cmp(g.name()),
+                    "{f:?} {g:?}"
+                );
+            }
+        }
+    }
 }
