@@ -168,44 +168,70 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         let partial = |ex: &mut eom_sym::Exprs, v: &crate::Vec3| -> Vec<crate::Vec3> {
             speeds.iter().map(|&u| v.map(|c| partial_of(ex, c, u))).collect()
         };
-        let canonical_dt = |ex: &mut eom_sym::Exprs, v: &crate::Vec3| {
-            v.map(|c| {
-                let a = ex.dt(c);
-                ex.canonical(a)
-            })
-        };
+        // The products are multiplied out in the form that writes their factors in fewer
+        // terms (see `dot_in`), the velocity's and the angular velocity's each:
+        // the partial velocities, accelerations and Euler torques in it, each reported in
+        // canonical form.
+        let mut moving = terms.velocity.to_vec();
+        moving.extend(terms.angular_velocity.iter().flatten());
+        let in_form =
+            |ex: &mut eom_sym::Exprs, form, v: &crate::Vec3| v.map(|c| ex.in_trig_form(form, c));
+        let translation_form = ex.smaller_trig_form(&terms.velocity);
         let partial_velocities = partial(ex, &terms.velocity);
-        let acceleration = canonical_dt(ex, &terms.velocity);
+        let velocity_f = in_form(ex, translation_form, &terms.velocity);
+        let acceleration_f = velocity_f.map(|c| {
+            let a = ex.dt(c);
+            ex.multiplied_out_in(translation_form, a)
+        });
+        let acceleration = acceleration_f.map(|a| ex.canonical_from(translation_form, a));
+        let pv = if velocity_f == terms.velocity {
+            partial_velocities.clone()
+        } else {
+            partial(ex, &velocity_f)
+        };
+        let mut rotation = None;
         let (partial_angular_velocities, angular_acceleration, inertia_torque) =
             match terms.angular_velocity {
                 Some(w) => {
-                    let (alpha, torque) = crate::space::euler_torque(ex, &solid.inertia, &w);
-                    (Some(partial(ex, &w)), Some(alpha), Some(torque))
+                    let form = ex.smaller_trig_form(&w);
+                    let w_f = in_form(ex, form, &w);
+                    let (alpha_f, torque_f) =
+                        crate::space::euler_torque_in(ex, form, &solid.inertia, &w_f);
+                    let alpha = alpha_f.map(|a| ex.canonical_from(form, a));
+                    let torque = torque_f.map(|t| ex.canonical_from(form, t));
+                    let inertia = solid.inertia.map(|row| {
+                        row.map(|c| {
+                            let c = ex.canonical(c);
+                            ex.in_trig_form(form, c)
+                        })
+                    });
+                    let at_rest = torque_f.map(|t| free_of(ex, t, &rates));
+                    let pw = partial(ex, &w);
+                    let pw_f = if w_f == w { pw.clone() } else { partial(ex, &w_f) };
+                    rotation = Some((form, pw_f, inertia, at_rest));
+                    (Some(pw), Some(alpha), Some(torque))
                 }
                 None => (None, None, None),
             };
         let mass = ex.canonical(solid.mass);
-        let inertia = solid.inertia.map(|row| row.map(|c| ex.canonical(c)));
+        let mass_f = ex.in_trig_form(translation_form, mass);
         // `I ∂ω/∂u_s`, body-frame components, per speed.
         let inertia_partials: Option<Vec<crate::Vec3>> =
-            partial_angular_velocities.as_ref().map(|pw| {
-                pw.iter()
-                    .map(|w| {
-                        let w = *w;
-                        inertia.map(|row| dot(ex, &row, &w))
-                    })
-                    .collect()
+            rotation.as_ref().map(|(form, pw, i, _)| {
+                pw.iter().map(|w| i.map(|row| dot_in(ex, *form, &row, w))).collect()
             });
         let block = upper(n, |r, s| {
-            let v = dot(ex, &partial_velocities[r], &partial_velocities[s]);
-            let mut t = vec![ex.canonical_product(&[mass, v])];
-            if let (Some(pw), Some(ipw)) = (&partial_angular_velocities, &inertia_partials) {
-                t.push(dot(ex, &pw[r], &ipw[s]));
+            // `m ∂v/∂u_r·∂v/∂u_s`, `m` once on the dot product.
+            let v = dot_in(ex, translation_form, &pv[r], &pv[s]);
+            let mv = ex.sum_of_products_in(translation_form, &[&[mass_f, v]]);
+            let mut t = vec![ex.canonical_from(translation_form, mv)];
+            if let (Some((form, pw, _, _)), Some(ipw)) = (&rotation, &inertia_partials) {
+                // `∂ω/∂u_r · I ∂ω/∂u_s`.
+                let w = dot_in(ex, *form, &pw[r], &ipw[s]);
+                t.push(ex.canonical_from(*form, w));
             }
             ex.add(&t)
         });
-        let mut moving = terms.velocity.to_vec();
-        moving.extend(terms.angular_velocity.iter().flatten());
         solid_kinetic[i] = if in_speeds(ex, &moving, &speeds) {
             quadratic_form(ex, &block, &u)
         } else {
@@ -214,9 +240,10 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         };
         add_block(ex, &mut mass_matrix, &block);
         solids_at_rest.push((
-            acceleration.map(|a| free_of(ex, a, &rates)),
-            inertia_torque.map(|t| t.map(|c| free_of(ex, c, &rates))),
-            mass,
+            (translation_form, acceleration_f.map(|a| free_of(ex, a, &rates))),
+            (mass, mass_f),
+            pv,
+            rotation,
         ));
         solids.push(KaneSolid {
             name: solid.name.clone(),
@@ -271,15 +298,16 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
                 star.push(ex.canonical_product(&[body_inertia, alpha, pw[r]]));
             }
         }
-        for (k, (a, torque, mass)) in solids.iter().zip(&solids_at_rest) {
-            let centre = (*mass, &k.partial_velocities[r][..], &a[..]);
-            translation(ex, centre, &gravity, &mut f, &mut star);
-            if let (Some(pw), Some(torque)) = (&k.partial_angular_velocities, torque) {
-                for (&p, &t) in pw[r].iter().zip(torque) {
-                    if !ex.is_zero(p) && !ex.is_zero(t) {
-                        star.push(ex.canonical_product(&[t, p]));
-                    }
-                }
+        // A spatial body's terms, `m a·∂v/∂u_r + (I α + ω × I ω)·∂ω/∂u_r`, multiplied out
+        // in its form.
+        for (k, ((form, a), (mass, mass_f), pv, rotation)) in solids.iter().zip(&solids_at_rest) {
+            weight(ex, *mass, &k.partial_velocities[r], &gravity, &mut f);
+            let inertia = dot_in(ex, *form, a, &pv[r]);
+            let inertia = ex.sum_of_products_in(*form, &[&[*mass_f, inertia]]);
+            star.push(ex.canonical_from(*form, inertia));
+            if let Some((form, pw, _, torque)) = rotation {
+                let t = dot_in(ex, *form, torque, &pw[r]);
+                star.push(ex.canonical_from(*form, t));
             }
         }
         let fr = ex.add(&f);
@@ -443,14 +471,36 @@ fn translation(
     active: &mut Vec<Id>,
     star: &mut Vec<Id>,
 ) {
-    let weight = dot(ex, gravity, partial);
-    if !ex.is_zero(weight) {
-        active.push(ex.canonical_product(&[mass, weight]));
-    }
+    weight(ex, mass, partial, gravity, active);
     let inertia = dot(ex, acceleration, partial);
     if !ex.is_zero(inertia) {
         star.push(ex.canonical_product(&[mass, inertia]));
     }
+}
+
+/// A centre of mass's part of `F_r` from gravity, `m g·∂v/∂u_r`, for one speed: the dot
+/// product first, then `m` once on it.
+fn weight(ex: &mut eom_sym::Exprs, mass: Id, partial: &[Id], gravity: &[Id], active: &mut Vec<Id>) {
+    let weight = dot(ex, gravity, partial);
+    if !ex.is_zero(weight) {
+        active.push(ex.canonical_product(&[mass, weight]));
+    }
+}
+
+/// `a·b` of components in `form`, in it. A spatial body's `∂ω/∂u_r · I ∂ω/∂u_s` and
+/// `(I α + ω × I ω)·∂ω/∂u_r` hold products of the sines and cosines of every rotation from
+/// the ground to the body, and those of the last rotations cancel between the terms.
+/// Where the rotations are about different axes, the polynomial form writes the
+/// velocities in fewer terms, and the products cancel there without first being written
+/// as harmonic sums, three to four times as long (see `eom_sym::TrigForm`); where they are
+/// about one axis, as in a planar chain or an arm with parallel joints, the angles add up
+/// and the canonical form, which keeps their sums whole, is the smaller. The canonical
+/// form is unique, so the node a dot product reaches, put in canonical form, is the one
+/// that multiplying out in canonical form gives.
+fn dot_in(ex: &mut eom_sym::Exprs, form: eom_sym::TrigForm, a: &[Id], b: &[Id]) -> Id {
+    let products: Vec<[Id; 2]> = a.iter().zip(b).map(|(&x, &y)| [x, y]).collect();
+    let refs: Vec<&[Id]> = products.iter().map(|p| &p[..]).collect();
+    ex.sum_of_products_in(form, &refs)
 }
 
 #[cfg(test)]

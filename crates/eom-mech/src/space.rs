@@ -15,7 +15,7 @@
 //!   `[ω_rel]× = Cᵀ Ċ`.
 //! - A body's inertia tensor is about its centre of mass, in its frame's components.
 
-use eom_sym::{Exprs, Id};
+use eom_sym::{Exprs, Id, TrigForm};
 
 use crate::MechError;
 
@@ -147,19 +147,45 @@ pub fn cross(ex: &mut Exprs, a: &Vec3, b: &Vec3) -> Vec3 {
 }
 
 /// A body's angular acceleration `α = ω̇` and Euler's `I α + ω × I ω`, canonical, from
-/// its angular velocity `ω` and inertia tensor `I` in its own frame's components.
+/// its angular velocity `ω` (canonical) and inertia tensor `I` in its own frame's
+/// components, multiplied out in the form that writes `ω` in fewer terms
+/// ([`euler_torque_in`]).
 pub fn euler_torque(ex: &mut Exprs, inertia: &Mat3, w: &Vec3) -> (Vec3, Vec3) {
+    let form = ex.smaller_trig_form(w);
+    let w = w.map(|c| ex.in_trig_form(form, c));
+    let (alpha, torque) = euler_torque_in(ex, form, inertia, &w);
+    (alpha.map(|c| ex.canonical_from(form, c)), torque.map(|c| ex.canonical_from(form, c)))
+}
+
+/// [`euler_torque`] in `form`, for `ω` in it (see `eom_sym::TrigForm`): in the
+/// polynomial form, the products of the sines and cosines of a body's last rotation,
+/// which `ω × I ω` forms and its dot products with `∂ω/∂u_r` cancel, are not written as
+/// harmonic sums.
+pub fn euler_torque_in(ex: &mut Exprs, form: TrigForm, inertia: &Mat3, w: &Vec3) -> (Vec3, Vec3) {
     let alpha = w.map(|c| {
         let a = ex.dt(c);
-        ex.canonical(a)
+        ex.multiplied_out_in(form, a)
     });
-    let inertia = inertia.map(|row| row.map(|i| ex.canonical(i)));
-    let i_alpha = mat_vec(ex, &inertia, &alpha);
-    let i_w = mat_vec(ex, &inertia, w);
-    let gyro = cross(ex, w, &i_w);
+    let inertia = inertia.map(|row| {
+        row.map(|i| {
+            let i = ex.canonical(i);
+            ex.in_trig_form(form, i)
+        })
+    });
+    let dot = |ex: &mut Exprs, a: &Vec3, b: &Vec3| {
+        let products = [[a[0], b[0]], [a[1], b[1]], [a[2], b[2]]];
+        let refs: Vec<&[Id]> = products.iter().map(|p| &p[..]).collect();
+        ex.sum_of_products_in(form, &refs)
+    };
+    let i_w = inertia.map(|row| dot(ex, &row, w));
+    let minus = ex.int(-1);
     let torque = [0, 1, 2].map(|k| {
-        let t = ex.add2(i_alpha[k], gyro[k]);
-        ex.canonical(t)
+        // (I α)_k + ω_i (I ω)_j − ω_j (I ω)_i, with (i, j, k) cyclic.
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let i_alpha = dot(ex, &inertia[k], &alpha);
+        let products = [vec![i_alpha], vec![w[i], i_w[j]], vec![minus, w[j], i_w[i]]];
+        let refs: Vec<&[Id]> = products.iter().map(Vec::as_slice).collect();
+        ex.sum_of_products_in(form, &refs)
     });
     (alpha, torque)
 }

@@ -35,11 +35,14 @@ const MAX_PRODUCT_TERMS: usize = 10_000;
 const MAX_COEFFICIENT_BITS: usize = 8192;
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
-enum Mode {
+pub(crate) enum Mode {
     /// Distribute products over sums only.
     Expand,
     /// Also expand angle sums and reduce `sin²` (the canonical form).
     Canonical,
+    /// The polynomial form of [`crate::poly`]: sines and cosines of integer combinations
+    /// of angles written in the sines and cosines of the angles, `sin²` reduced.
+    Poly,
 }
 
 /// A bound on the work of canonical forms within a scope: the number of products of terms
@@ -67,6 +70,11 @@ pub(crate) struct CanonCache {
     budget: Option<Budget>,
     expand: HashMap<Id, Id, FxBuild>,
     canonical: HashMap<Id, Id, FxBuild>,
+    pub(crate) poly: HashMap<Id, Id, FxBuild>,
+    /// Sines and cosines in the polynomial form.
+    pub(crate) poly_trig: HashMap<(Func, Id), Id, FxBuild>,
+    /// Pure products of sines and cosines of the polynomial form in canonical form.
+    pub(crate) poly_reduced: HashMap<Id, Id, FxBuild>,
     trig: HashMap<(Func, Id), Id, FxBuild>,
     /// Products of two terms in form, the smaller id first.
     products: HashMap<(Id, Id, Mode), Id, FxBuild>,
@@ -147,10 +155,11 @@ impl Exprs {
         match mode {
             Mode::Expand => &mut self.canon_cache.expand,
             Mode::Canonical => &mut self.canon_cache.canonical,
+            Mode::Poly => &mut self.canon_cache.poly,
         }
     }
 
-    fn canon_rec(&mut self, e: Id, mode: Mode) -> Id {
+    pub(crate) fn canon_rec(&mut self, e: Id, mode: Mode) -> Id {
         if let Some(&r) = self.cache(mode).get(&e) {
             return r;
         }
@@ -204,6 +213,7 @@ impl Exprs {
                 let a = self.canon_rec(a, mode);
                 match (mode, f) {
                     (Mode::Canonical, Func::Sin | Func::Cos) => self.expand_trig(f, a),
+                    (Mode::Poly, Func::Sin | Func::Cos) => self.poly_trig(f, a),
                     (Mode::Canonical, Func::Tan) => {
                         let s = self.expand_trig(Func::Sin, a);
                         let c = self.expand_trig(Func::Cos, a);
@@ -248,7 +258,7 @@ impl Exprs {
     }
 
     /// `a * b` multiplied out, for `a` and `b` already in form.
-    fn expand_product(&mut self, a: Id, b: Id, mode: Mode) -> Id {
+    pub(crate) fn expand_product(&mut self, a: Id, b: Id, mode: Mode) -> Id {
         let (ta, tb) = (self.terms(a), self.terms(b));
         // Each product of terms is charged by the size of the coefficients it multiplies:
         // chains of squares of sums double their coefficients' digits at every level, and
@@ -408,7 +418,7 @@ impl Exprs {
     /// to positive powers (those [`Exprs::reduce`] writes as a Fourier series), and the
     /// coefficient and other factors. `None` for a monomial with a factor the general path
     /// treats apart (see [`Exprs::split_product`]). Memoized.
-    fn trig_split(&mut self, x: Id) -> Option<(Id, Id)> {
+    pub(crate) fn trig_split(&mut self, x: Id) -> Option<(Id, Id)> {
         if let Some(&r) = self.canon_cache.split.get(&x) {
             return r;
         }
@@ -465,9 +475,11 @@ impl Exprs {
     /// A monomial's sines and cosines in canonical form: those of angles by the Fourier
     /// series of their product (unless already in form), `sin(a)^k`, `k ≥ 2`, of an
     /// argument that holds a function as `sin(a)^(k mod 2) (1 − cos²a)^(k/2)`.
-    fn reduce(&mut self, m: Id, mode: Mode) -> Id {
-        if mode == Mode::Expand {
-            return m;
+    pub(crate) fn reduce(&mut self, m: Id, mode: Mode) -> Id {
+        match mode {
+            Mode::Expand => return m,
+            Mode::Poly => return self.reduce_poly(m),
+            Mode::Canonical => {}
         }
         if let Some(&r) = self.canon_cache.reduced.get(&m) {
             return r;
@@ -548,7 +560,7 @@ impl Exprs {
     }
 
     /// Whether an expression holds a function call anywhere (memoized).
-    fn holds_call(&mut self, a: Id) -> bool {
+    pub(crate) fn holds_call(&mut self, a: Id) -> bool {
         if let Some(&v) = self.canon_cache.holds_call.get(&a) {
             return v;
         }

@@ -506,7 +506,7 @@ impl Exprs {
 }
 
 /// The coefficients of the Chebyshev polynomial `T_j` (`cos jg = T_j(cos g)`), lowest first.
-fn chebyshev_t(j: i64) -> Vec<i64> {
+pub(crate) fn chebyshev_t(j: i64) -> Vec<i64> {
     let (mut a, mut b) = (vec![1i64], vec![0i64, 1]);
     if j == 0 {
         return a;
@@ -527,7 +527,7 @@ fn chebyshev_t(j: i64) -> Vec<i64> {
 }
 
 /// The coefficients of the Chebyshev polynomial `U_j` (`sin (j+1)g = sin g U_j(cos g)`).
-fn chebyshev_u(j: i64) -> Vec<i64> {
+pub(crate) fn chebyshev_u(j: i64) -> Vec<i64> {
     let (mut a, mut b) = (vec![1i64], vec![0i64, 2]);
     if j == 0 {
         return a;

@@ -195,3 +195,81 @@ fn trig_of_trig_stays_an_atom() {
         assert_eq!(again, c, "{text}: canonical is idempotent");
     }
 }
+
+/// Sums of products of canonical factors, multiplied out in the polynomial form, reach the
+/// node that multiplying out in canonical form reaches: for products of sines and cosines
+/// of angle sums that cancel, and for the arguments the polynomial form keeps whole (half
+/// angles, constant parts, functions inside, a sum of many angles).
+#[test]
+fn sums_of_products_in_the_polynomial_form_are_canonical() {
+    let mut ex = Exprs::new();
+    for q in ["a", "b", "c", "d", "e", "f", "g", "h", "k"] {
+        ex.coordinate(q);
+    }
+    for p in ["J", "m", "l"] {
+        ex.parameter(p);
+    }
+    let cases: &[&[&[&str]]] = &[
+        // ω·Iω of a body turned about x, y, z by a, b, c: c cancels.
+        &[
+            &["J", "cos(b)*cos(c)*dot(a) + sin(c)*dot(b)", "cos(b)*cos(c)*dot(a) + sin(c)*dot(b)"],
+            &["J", "cos(c)*dot(b) - cos(b)*sin(c)*dot(a)", "cos(c)*dot(b) - cos(b)*sin(c)*dot(a)"],
+            &["m", "sin(b)*dot(a) + dot(c)", "sin(b)*dot(a) + dot(c)"],
+        ],
+        &[&["cos(a + b)", "sin(a - b)"], &["-1", "sin(2*a)", "cos(2*b)", "1/2"]],
+        &[&["cos(3*a - 2*b)", "sin(a + b + c)", "l"], &["cos(a)^2", "sin(b)^3"]],
+        &[&["sin(a/2)", "sin(a)"], &["cos(a/2)^2", "cos(c + 1)"], &["sin(c + 1)", "l"]],
+        &[&["sin(sin(a))^2", "cos(b)"], &["cos(sin(a))^2", "cos(b)"], &["sin(b)^2", "l"]],
+        &[
+            &["sin(a + b + c + d + e + f + g + h + k)", "cos(a)"],
+            &["cos(a + b + c + d + e + f + g + h + k)", "sin(a)"],
+        ],
+        &[&["(J + m)^2", "cos(a - b)"], &["sqrt(l)", "sqrt(l)", "sin(b)^2"]],
+    ];
+    for case in cases {
+        let products: Vec<Vec<Id>> = case
+            .iter()
+            .map(|p| {
+                p.iter()
+                    .map(|f| {
+                        let e = ex.parse(f).expect("parses");
+                        ex.canonical(e)
+                    })
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<&[Id]> = products.iter().map(Vec::as_slice).collect();
+        let by_poly = ex.canonical_sum_of_products(&refs);
+        let terms: Vec<Id> = products.iter().map(|p| ex.canonical_product(p)).collect();
+        let by_canonical = ex.add(&terms);
+        assert_eq!(
+            ex.to_text(by_poly),
+            ex.to_text(by_canonical),
+            "{case:?} in the polynomial form"
+        );
+        assert_eq!(by_poly, by_canonical);
+        // The polynomial form of a canonical expression and back is the expression.
+        let p = ex.poly(by_canonical);
+        assert_eq!(ex.canonical_of_poly(p), by_canonical);
+    }
+}
+
+#[test]
+fn the_polynomial_form_writes_angle_sums_in_the_angles() {
+    let mut ex = Exprs::new();
+    for q in ["a", "b"] {
+        ex.coordinate(q);
+    }
+    let cases = [
+        ("cos(a + b)", "cos(a)*cos(b) - sin(a)*sin(b)"),
+        ("sin(2*a - b)", "-2*cos(a)^2*sin(b) + 2*cos(a)*cos(b)*sin(a) + sin(b)"),
+        ("sin(a)^2*cos(b)", "-cos(a)^2*cos(b) + cos(b)"),
+        ("sin(a/2)", "sin(a/2)"),
+    ];
+    for (e, poly) in cases {
+        let e = ex.parse(e).expect("parses");
+        let e = ex.canonical(e);
+        let p = ex.poly(e);
+        assert_eq!(ex.to_text(p), poly);
+    }
+}

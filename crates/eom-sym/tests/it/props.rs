@@ -463,6 +463,33 @@ proptest! {
         );
     }
 
+    /// A sum of products multiplied out in the polynomial form is the node that
+    /// multiplying out in canonical form gives (`e₁ e₂ + e₂`), and the polynomial form of
+    /// a canonical expression converts back to it.
+    #[test]
+    fn sums_of_products_by_the_polynomial_form_are_canonical(a in tree(), b in tree()) {
+        let mut st = Store::new();
+        let (a, b) = (st.lower(&a), st.lower(&b));
+        let ab = st.ex.mul2(a, b);
+        if !canonical_is_tame(&mut st, ab) {
+            return Ok(());
+        }
+        let (a, b) = (st.ex.canonical(a), st.ex.canonical(b));
+        let by_poly = st.ex.canonical_sum_of_products(&[&[a, b], &[b]]);
+        let product = st.ex.canonical_product(&[a, b]);
+        let by_canonical = st.ex.add2(product, b);
+        prop_assert!(
+            by_poly == by_canonical,
+            "{} · {} + the second\n  by the polynomial form {}\n  in canonical form {}",
+            st.ex.to_text(a), st.ex.to_text(b), st.ex.to_text(by_poly),
+            st.ex.to_text(by_canonical)
+        );
+        let p = st.ex.poly(a);
+        let back = st.ex.canonical_of_poly(p);
+        prop_assert!(back == a, "{} back from {}: {}", st.ex.to_text(a), st.ex.to_text(p),
+            st.ex.to_text(back));
+    }
+
     /// `dt e = ∂e/∂q · dot(q) + ∂e/∂dot(q) · ddot(q)` (parameter and input are constant).
     #[test]
     fn dt_is_the_chain_rule(t in tree()) {
