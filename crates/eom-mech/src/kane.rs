@@ -16,7 +16,9 @@
 //! are linear in the speeds (no term free of them), so `K` is not multiplied out a second
 //! time; where they are not, `K` is formed from the velocities. Every expression is
 //! canonical, and the canonical form is unique, so these are the nodes that multiplying
-//! out `F_r*` and `½ m v·v + ½ ω·I ω` gives.
+//! out `F_r*` and `½ m v·v + ½ ω·I ω` gives. A spatial body's dot products are multiplied
+//! out in the form that writes its velocities shorter (`eom_sym::TrigForm`: the polynomial
+//! form where its rotations are about different axes) and then put in canonical form.
 
 use eom_sym::Id;
 

@@ -144,8 +144,11 @@ impl Exprs {
             });
         }
         let r = self.add(&out);
-        self.canon_cache.poly.insert(e, r);
-        self.canon_cache.poly.insert(r, r);
+        // Past the bound of a scope, results are not forms: not cached (as in `canon.rs`).
+        if !self.over_budget() {
+            self.canon_cache.poly.insert(e, r);
+            self.canon_cache.poly.insert(r, r);
+        }
         r
     }
 
@@ -166,7 +169,9 @@ impl Exprs {
                         Some(&r) => r,
                         None => {
                             let r = self.reduce(trig, Mode::Canonical);
-                            self.canon_cache.poly_reduced.insert(trig, r);
+                            if !self.over_budget() {
+                                self.canon_cache.poly_reduced.insert(trig, r);
+                            }
                             r
                         }
                     };
@@ -184,7 +189,9 @@ impl Exprs {
             return r;
         }
         let r = self.poly_trig_new(f, a).unwrap_or_else(|| self.call(f, a));
-        self.canon_cache.poly_trig.insert((f, a), r);
+        if !self.over_budget() {
+            self.canon_cache.poly_trig.insert((f, a), r);
+        }
         r
     }
 
