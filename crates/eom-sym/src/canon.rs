@@ -514,15 +514,7 @@ impl Exprs {
                             if k % 2 == 1 {
                                 keep.push(s);
                             }
-                            let c = self.cos(a);
-                            let c2 = self.powi(c, 2);
-                            let one = self.one();
-                            let base = self.sub(one, c2);
-                            let mut acc = self.one();
-                            for _ in 0..k / 2 {
-                                acc = self.expand_product(acc, base, Mode::Expand);
-                            }
-                            expansions.push(acc);
+                            expansions.push(self.cos_squared_complement(a, k / 2));
                         }
                         _ => keep.push(f),
                     }
@@ -557,6 +549,19 @@ impl Exprs {
             }
             _ => m,
         }
+    }
+
+    /// `(1 − cos² a)^j` multiplied out: `sin(a)^(2j)` by `sin² = 1 − cos²`.
+    pub(crate) fn cos_squared_complement(&mut self, a: Id, j: u32) -> Id {
+        let c = self.cos(a);
+        let c2 = self.powi(c, 2);
+        let one = self.one();
+        let base = self.sub(one, c2);
+        let mut acc = self.one();
+        for _ in 0..j {
+            acc = self.expand_product(acc, base, Mode::Expand);
+        }
+        acc
     }
 
     /// Whether an expression holds a function call anywhere (memoized).

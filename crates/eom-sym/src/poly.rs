@@ -127,23 +127,8 @@ impl Exprs {
         if let Some(&r) = self.canon_cache.poly.get(&e) {
             return r;
         }
-        let terms: Vec<Id> = match self.node(e) {
-            Node::Add(ts) => ts.to_vec(),
-            _ => vec![e],
-        };
-        let one = self.one();
-        let mut out = Vec::with_capacity(terms.len());
-        for t in terms {
-            out.push(match self.trig_split(t) {
-                Some((_, trig)) if trig == one => t,
-                Some((rest, trig)) => {
-                    let p = self.canon_rec(trig, Mode::Poly);
-                    self.expand_product(rest, p, Mode::Poly)
-                }
-                None => self.canon_rec(t, Mode::Poly),
-            });
-        }
-        let r = self.add(&out);
+        let to_poly = |ex: &mut Exprs, t: Id| ex.canon_rec(t, Mode::Poly);
+        let r = self.rewrite_trig_parts(e, Mode::Poly, to_poly, to_poly);
         // Past the bound of a scope, results are not forms: not cached (as in `canon.rs`).
         if !self.over_budget() {
             self.canon_cache.poly.insert(e, r);
@@ -155,6 +140,29 @@ impl Exprs {
     /// The canonical form of an expression in the polynomial form: each term's sines and
     /// cosines reduced once per product of them.
     pub fn canonical_of_poly(&mut self, e: Id) -> Id {
+        let reduce = |ex: &mut Exprs, trig: Id| {
+            if let Some(&r) = ex.canon_cache.poly_reduced.get(&trig) {
+                return r;
+            }
+            let r = ex.reduce(trig, Mode::Canonical);
+            if !ex.over_budget() {
+                ex.canon_cache.poly_reduced.insert(trig, r);
+            }
+            r
+        };
+        self.rewrite_trig_parts(e, Mode::Expand, reduce, Exprs::canonical)
+    }
+
+    /// The sum of `e`'s terms, each split into its sines and cosines and the rest
+    /// (`trig_split`): the first rewritten by `trig` and multiplied by the rest in `mode`,
+    /// a term without them kept, one that does not split rewritten whole by `other`.
+    fn rewrite_trig_parts(
+        &mut self,
+        e: Id,
+        mode: Mode,
+        trig: impl Fn(&mut Exprs, Id) -> Id,
+        other: impl Fn(&mut Exprs, Id) -> Id,
+    ) -> Id {
         let terms: Vec<Id> = match self.node(e) {
             Node::Add(ts) => ts.to_vec(),
             _ => vec![e],
@@ -163,21 +171,12 @@ impl Exprs {
         let mut out = Vec::with_capacity(terms.len());
         for t in terms {
             out.push(match self.trig_split(t) {
-                Some((_, trig)) if trig == one => t,
-                Some((rest, trig)) => {
-                    let r = match self.canon_cache.poly_reduced.get(&trig) {
-                        Some(&r) => r,
-                        None => {
-                            let r = self.reduce(trig, Mode::Canonical);
-                            if !self.over_budget() {
-                                self.canon_cache.poly_reduced.insert(trig, r);
-                            }
-                            r
-                        }
-                    };
-                    self.expand_product(rest, r, Mode::Expand)
+                Some((_, p)) if p == one => t,
+                Some((rest, p)) => {
+                    let p = trig(self, p);
+                    self.expand_product(rest, p, mode)
                 }
-                None => self.canonical(t),
+                None => other(self, t),
             });
         }
         self.add(&out)
@@ -292,15 +291,8 @@ impl Exprs {
             if k % 2 == 1 {
                 keep.push(b);
             }
-            let c = self.cos(a);
-            let c2 = self.powi(c, 2);
-            let one = self.one();
-            let base = self.sub(one, c2);
-            let mut acc = self.one();
-            for _ in 0..k / 2 {
-                acc = self.expand_product(acc, base, Mode::Expand);
-            }
-            expansions.push(acc);
+            let half = u32::try_from(k / 2).expect("a power of at most 16");
+            expansions.push(self.cos_squared_complement(a, half));
         }
         let mut acc = self.mul(&keep);
         for x in expansions {
