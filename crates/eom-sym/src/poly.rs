@@ -31,7 +31,7 @@ const MAX_EXPANSION: u64 = 64;
 /// canonical form: the two differ in their trigonometric part only.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum TrigForm {
-    /// The canonical form's own ([`crate::harmonic`]): angle sums whole, products of
+    /// The canonical form's own (`harmonic.rs`): angle sums whole, products of
     /// sines and cosines as sums of harmonics.
     Harmonic,
     /// The polynomial form (see the module's docs): everything in the sines and cosines of
