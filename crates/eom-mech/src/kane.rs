@@ -171,7 +171,7 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
             speeds.iter().map(|&u| v.map(|c| partial_of(ex, c, u))).collect()
         };
         // The products are multiplied out in the form that writes their factors in fewer
-        // terms (see `dot_in`), the velocity's and the angular velocity's each:
+        // terms (see `crate::space::dot_in`), the velocity's and the angular velocity's each:
         // the partial velocities, accelerations and Euler torques in it, each reported in
         // canonical form.
         let mut moving = terms.velocity.to_vec();
@@ -220,16 +220,16 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         // `I ∂ω/∂u_s`, body-frame components, per speed.
         let inertia_partials: Option<Vec<crate::Vec3>> =
             rotation.as_ref().map(|(form, pw, i, _)| {
-                pw.iter().map(|w| i.map(|row| dot_in(ex, *form, &row, w))).collect()
+                pw.iter().map(|w| i.map(|row| crate::space::dot_in(ex, *form, &row, w))).collect()
             });
         let block = upper(n, |r, s| {
             // `m ∂v/∂u_r·∂v/∂u_s`, `m` once on the dot product.
-            let v = dot_in(ex, translation_form, &pv[r], &pv[s]);
+            let v = crate::space::dot_in(ex, translation_form, &pv[r], &pv[s]);
             let mv = ex.sum_of_products_in(translation_form, &[&[mass_f, v]]);
             let mut t = vec![ex.canonical_from(translation_form, mv)];
             if let (Some((form, pw, _, _)), Some(ipw)) = (&rotation, &inertia_partials) {
                 // `∂ω/∂u_r · I ∂ω/∂u_s`.
-                let w = dot_in(ex, *form, &pw[r], &ipw[s]);
+                let w = crate::space::dot_in(ex, *form, &pw[r], &ipw[s]);
                 t.push(ex.canonical_from(*form, w));
             }
             ex.add(&t)
@@ -304,11 +304,11 @@ pub fn kane(system: &System) -> Result<Equations, MechError> {
         // in its form.
         for (k, ((form, a), (mass, mass_f), pv, rotation)) in solids.iter().zip(&solids_at_rest) {
             weight(ex, *mass, &k.partial_velocities[r], &gravity, &mut f);
-            let inertia = dot_in(ex, *form, a, &pv[r]);
+            let inertia = crate::space::dot_in(ex, *form, a, &pv[r]);
             let inertia = ex.sum_of_products_in(*form, &[&[*mass_f, inertia]]);
             star.push(ex.canonical_from(*form, inertia));
             if let Some((form, pw, _, torque)) = rotation {
-                let t = dot_in(ex, *form, torque, &pw[r]);
+                let t = crate::space::dot_in(ex, *form, torque, &pw[r]);
                 star.push(ex.canonical_from(*form, t));
             }
         }
@@ -487,22 +487,6 @@ fn weight(ex: &mut eom_sym::Exprs, mass: Id, partial: &[Id], gravity: &[Id], act
     if !ex.is_zero(weight) {
         active.push(ex.canonical_product(&[mass, weight]));
     }
-}
-
-/// `a·b` of components in `form`, in it. A spatial body's `∂ω/∂u_r · I ∂ω/∂u_s` and
-/// `(I α + ω × I ω)·∂ω/∂u_r` hold products of the sines and cosines of every rotation from
-/// the ground to the body, and those of the last rotations cancel between the terms.
-/// Where the rotations are about different axes, the polynomial form writes the
-/// velocities in fewer terms, and the products cancel there without first being written
-/// as harmonic sums, three to four times as long (see `eom_sym::TrigForm`); where they are
-/// about one axis, as in a planar chain or an arm with parallel joints, the angles add up
-/// and the canonical form, which keeps their sums whole, is the smaller. The canonical
-/// form is unique, so the node a dot product reaches, put in canonical form, is the one
-/// that multiplying out in canonical form gives.
-fn dot_in(ex: &mut eom_sym::Exprs, form: eom_sym::TrigForm, a: &[Id], b: &[Id]) -> Id {
-    let products: Vec<[Id; 2]> = a.iter().zip(b).map(|(&x, &y)| [x, y]).collect();
-    let refs: Vec<&[Id]> = products.iter().map(|p| &p[..]).collect();
-    ex.sum_of_products_in(form, &refs)
 }
 
 #[cfg(test)]

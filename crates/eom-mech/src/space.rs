@@ -172,22 +172,33 @@ pub fn euler_torque_in(ex: &mut Exprs, form: TrigForm, inertia: &Mat3, w: &Vec3)
             ex.in_trig_form(form, i)
         })
     });
-    let dot = |ex: &mut Exprs, a: &Vec3, b: &Vec3| {
-        let products = [[a[0], b[0]], [a[1], b[1]], [a[2], b[2]]];
-        let refs: Vec<&[Id]> = products.iter().map(|p| &p[..]).collect();
-        ex.sum_of_products_in(form, &refs)
-    };
-    let i_w = inertia.map(|row| dot(ex, &row, w));
+    let i_w = inertia.map(|row| dot_in(ex, form, &row, w));
     let minus = ex.int(-1);
     let torque = [0, 1, 2].map(|k| {
         // (I α)_k + ω_i (I ω)_j − ω_j (I ω)_i, with (i, j, k) cyclic.
         let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-        let i_alpha = dot(ex, &inertia[k], &alpha);
+        let i_alpha = dot_in(ex, form, &inertia[k], &alpha);
         let products = [vec![i_alpha], vec![w[i], i_w[j]], vec![minus, w[j], i_w[i]]];
         let refs: Vec<&[Id]> = products.iter().map(Vec::as_slice).collect();
         ex.sum_of_products_in(form, &refs)
     });
     (alpha, torque)
+}
+
+/// `a·b` of components in `form`, in it. A spatial body's `∂ω/∂u_r · I ∂ω/∂u_s` and
+/// `(I α + ω × I ω)·∂ω/∂u_r` hold products of the sines and cosines of every rotation from
+/// the ground to the body, and those of the last rotations cancel between the terms.
+/// Where the rotations are about different axes, the polynomial form writes the
+/// velocities in fewer terms, and the products cancel there without first being written
+/// as harmonic sums, three to four times as long (see `eom_sym::TrigForm`); where they are
+/// about one axis, as in a planar chain or an arm with parallel joints, the angles add up
+/// and the canonical form, which keeps their sums whole, is the smaller. The canonical
+/// form is unique, so the node a dot product reaches, put in canonical form, is the one
+/// that multiplying out in canonical form gives.
+pub fn dot_in(ex: &mut Exprs, form: TrigForm, a: &[Id], b: &[Id]) -> Id {
+    let products: Vec<[Id; 2]> = a.iter().zip(b).map(|(&x, &y)| [x, y]).collect();
+    let refs: Vec<&[Id]> = products.iter().map(|p| &p[..]).collect();
+    ex.sum_of_products_in(form, &refs)
 }
 
 /// `A v`.

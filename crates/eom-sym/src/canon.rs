@@ -20,7 +20,7 @@ use crate::harmonic::Wave;
 use crate::{Exprs, Func, Id, Node};
 
 /// Integer powers of sums up to this are multiplied out; larger ones stay factored.
-const MAX_EXPAND_POWER: i64 = 16;
+pub(crate) const MAX_EXPAND_POWER: i64 = 16;
 
 /// A product of sums is multiplied out when that makes at most this many products of
 /// terms; a larger one stays a product (of sums in form). The equations of a 64-link chain

@@ -13,13 +13,14 @@
 //! rotations is a few terms in the end; in between, its harmonic sums are three to four
 //! times as long.
 //!
-//! [`Exprs::canonical_sum_of_products`] converts the factors (each once: the conversion is
-//! memoized), multiplies and sums in this form, and writes the sum in the canonical form,
-//! which is unique: the node is the one that multiplying out in canonical form gives.
+//! [`Exprs::in_trig_form`] converts canonical factors (each once: the conversion is
+//! memoized), [`Exprs::sum_of_products_in`] multiplies and sums in this form, and
+//! [`Exprs::canonical_from`] writes the sum in the canonical form, which is unique: the
+//! node is the one that multiplying out in canonical form gives.
 //! Arguments that are not integer combinations of angles (`sin(φ/2)`, `cos(x + 1)`) keep
 //! their sine or cosine as an atom, which is exact too; only fewer terms cancel.
 
-use crate::canon::Mode;
+use crate::canon::{MAX_EXPAND_POWER, Mode};
 use crate::harmonic::MAX_MULTIPLE;
 use crate::{Exprs, Func, Id, Node};
 
@@ -108,17 +109,6 @@ impl Exprs {
             TrigForm::Harmonic => e,
             TrigForm::Polynomial => self.canonical_of_poly(e),
         }
-    }
-
-    /// `Σ_k Π_j products[k][j]` in canonical form, for factors in canonical form: the node
-    /// [`Exprs::canonical_product`] and [`Exprs::add`] give, multiplied out in the
-    /// polynomial form (see the module's docs).
-    pub fn canonical_sum_of_products(&mut self, products: &[&[Id]]) -> Id {
-        let poly: Vec<Vec<Id>> =
-            products.iter().map(|fs| fs.iter().map(|&f| self.poly(f)).collect()).collect();
-        let refs: Vec<&[Id]> = poly.iter().map(Vec::as_slice).collect();
-        let sum = self.sum_of_products_in(TrigForm::Polynomial, &refs);
-        self.canonical_of_poly(sum)
     }
 
     /// The polynomial form of an expression in canonical form (memoized): each term's
@@ -263,7 +253,10 @@ impl Exprs {
         let square = |ex: &Exprs, f: Id| match *ex.node(f) {
             Node::Pow(b, k) => {
                 matches!(ex.node(b), Node::Call(Func::Sin, _))
-                    && ex.as_num(k).and_then(|k| k.to_i64()).is_some_and(|k| (2..=16).contains(&k))
+                    && ex
+                        .as_num(k)
+                        .and_then(|k| k.to_i64())
+                        .is_some_and(|k| (2..=MAX_EXPAND_POWER).contains(&k))
             }
             _ => false,
         };
@@ -291,7 +284,7 @@ impl Exprs {
             if k % 2 == 1 {
                 keep.push(b);
             }
-            let half = u32::try_from(k / 2).expect("a power of at most 16");
+            let half = u32::try_from(k / 2).expect("a power of at most MAX_EXPAND_POWER");
             expansions.push(self.cos_squared_complement(a, half));
         }
         let mut acc = self.mul(&keep);

@@ -1,6 +1,6 @@
 use eom_sym::{Exprs, Func, Id};
 
-use crate::{paper_store, s};
+use crate::{by_polynomial_form, paper_store, s};
 
 /// Builders for short cases without the parser.
 fn sin(ex: &mut Exprs, a: Id) -> Id {
@@ -239,7 +239,7 @@ fn sums_of_products_in_the_polynomial_form_are_canonical() {
             })
             .collect();
         let refs: Vec<&[Id]> = products.iter().map(Vec::as_slice).collect();
-        let by_poly = ex.canonical_sum_of_products(&refs);
+        let by_poly = by_polynomial_form(&mut ex, &refs);
         let terms: Vec<Id> = products.iter().map(|p| ex.canonical_product(p)).collect();
         let by_canonical = ex.add(&terms);
         assert_eq!(

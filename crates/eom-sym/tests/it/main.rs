@@ -26,3 +26,16 @@ pub fn s(ex: &mut Exprs, name: &str) -> Id {
     let sym = ex.lookup(name).unwrap_or_else(|| panic!("no symbol {name}"));
     ex.sym(sym)
 }
+
+/// `Σ_k Π_j products[k][j]` of canonical factors, multiplied out in the polynomial form and
+/// put in canonical form, as Kane's method does for a spatial body.
+pub fn by_polynomial_form(ex: &mut Exprs, products: &[&[Id]]) -> Id {
+    use eom_sym::TrigForm::Polynomial;
+    let poly: Vec<Vec<Id>> = products
+        .iter()
+        .map(|fs| fs.iter().map(|&f| ex.in_trig_form(Polynomial, f)).collect())
+        .collect();
+    let refs: Vec<&[Id]> = poly.iter().map(Vec::as_slice).collect();
+    let sum = ex.sum_of_products_in(Polynomial, &refs);
+    ex.canonical_from(Polynomial, sum)
+}

@@ -9,6 +9,8 @@ use std::collections::HashMap;
 use eom_sym::{Exprs, Func, Id, Node, Rational, Symbol};
 use proptest::prelude::*;
 
+use crate::by_polynomial_form;
+
 /// A small expression tree; [`lower`] builds it with the constructors.
 #[derive(Clone, Debug)]
 enum Tree {
@@ -475,7 +477,7 @@ proptest! {
             return Ok(());
         }
         let (a, b) = (st.ex.canonical(a), st.ex.canonical(b));
-        let by_poly = st.ex.canonical_sum_of_products(&[&[a, b], &[b]]);
+        let by_poly = by_polynomial_form(&mut st.ex, &[&[a, b], &[b]]);
         let product = st.ex.canonical_product(&[a, b]);
         let by_canonical = st.ex.add2(product, b);
         prop_assert!(
