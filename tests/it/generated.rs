@@ -280,7 +280,9 @@ macro_rules! for_every_model {
     }};
 }
 
-/// Every model file has its checked-in module here (a new model must be added above).
+/// Every model file has its checked-in module here (a new model must be added above), or,
+/// with velocity constraints (a state of the independent speeds, no Jacobians), in
+/// `rolling.rs`.
 #[test]
 fn every_model_file_is_covered() {
     let mut files: Vec<String> = std::fs::read_dir(eom_tests::root().join("models"))
@@ -305,7 +307,10 @@ fn every_model_file_is_covered() {
         WheelRodFriction::NAME,
         WheelRodMotor::NAME,
     ];
-    assert_eq!(files, covered);
+    let constrained = ["chaplygin_sleigh", "rolling_disc", "two_wheeled_robot"];
+    let mut all: Vec<&str> = covered.iter().chain(&constrained).copied().collect();
+    all.sort_unstable();
+    assert_eq!(files, all);
 }
 
 // ---- 1, 2: the paper's eq. (15) --------------------------------------------------------

@@ -8,6 +8,7 @@ mod malformed;
 mod models;
 mod newton;
 mod paper;
+mod rolling;
 mod spatial;
 mod spatial_newton;
 mod speeds;

@@ -369,10 +369,17 @@ fn a_missing_contact_is_counted() {
     assert!(e.contains("6 equations") && e.contains("2 reaction components are missing"), "{e}");
 }
 
-/// The reactions and friction ratios in JSON parse back to the very same node.
+/// The reactions and friction ratios in JSON parse back to the very same node (models with
+/// velocity constraints are refused by Newton–Euler, saying why).
 #[test]
 fn json_reactions_parse_back() {
     insta::glob!("../../models", "*.toml", |path| {
+        let system = eom_model::load_file(path).unwrap_or_else(|e| panic!("{e}"));
+        if !system.wheels.is_empty() || !system.velocity_constraints.is_empty() {
+            let e = eom_mech::newton(&system).unwrap_err().to_string();
+            assert!(e.contains("does not yet take velocity constraints"), "{e}");
+            return;
+        }
         let eq = newton_path(path);
         let json = eom_report::json(&eq);
         assert_eq!(json["method"], "newton");

@@ -55,12 +55,11 @@ impl Scene {
                 got: parameters.len(),
             });
         }
-        if solution.n_states() != 2 * n {
-            return Err(AnimError::Size {
-                what: "states",
-                expected: 2 * n,
-                got: solution.n_states(),
-            });
+        // The state starts with the coordinates, whatever speeds follow (the coordinates'
+        // rates, declared speeds, or the independent ones of a constrained model): the
+        // shapes are where the bodies are.
+        if solution.n_states() < n {
+            return Err(AnimError::Size { what: "states", expected: n, got: solution.n_states() });
         }
         if solution.n_inputs() != s.inputs.len() {
             return Err(AnimError::Size {
@@ -86,14 +85,8 @@ impl Scene {
             outputs.extend(p);
         }
         outputs.extend(self.ground);
-        let inputs: Vec<_> = s
-            .coordinates
-            .iter()
-            .chain(&s.velocities)
-            .chain(&s.parameters)
-            .chain(&s.inputs)
-            .copied()
-            .collect();
+        let inputs: Vec<_> =
+            s.coordinates.iter().chain(&s.parameters).chain(&s.inputs).copied().collect();
         let tape = Tape::compile(&self.exprs, &inputs, &outputs)
             .map_err(|e| AnimError::Kinematics(e.to_string()))?;
         let mut scratch = tape.new_scratch();
@@ -102,9 +95,9 @@ impl Scene {
         let mut frames = Vec::with_capacity(solution.len());
         let mut ground = None;
         for (k, &t) in solution.times().iter().enumerate() {
-            args[..2 * n].copy_from_slice(solution.state(k));
-            args[2 * n..2 * n + parameters.len()].copy_from_slice(parameters);
-            args[2 * n + parameters.len()..].copy_from_slice(solution.input(k));
+            args[..n].copy_from_slice(&solution.state(k)[..n]);
+            args[n..n + parameters.len()].copy_from_slice(parameters);
+            args[n + parameters.len()..].copy_from_slice(solution.input(k));
             tape.eval(&args, &mut scratch, &mut values);
             if let Some(i) = values.iter().position(|v| !v.is_finite()) {
                 return Err(AnimError::NotFinite { what: self.exprs.to_text(outputs[i]), t });

@@ -29,14 +29,13 @@ pub struct Scene {
     /// The unit of lengths: that of the first coordinate, or else parameter, whose unit is
     /// a length; empty when there is none.
     pub unit: String,
-    /// The symbols a frame is evaluated at: coordinates, velocities, parameters, inputs.
+    /// The symbols a frame is evaluated at: coordinates, parameters, inputs.
     pub(crate) symbols: Symbols,
 }
 
 #[derive(Clone, Debug)]
 pub(crate) struct Symbols {
     pub coordinates: Vec<Symbol>,
-    pub velocities: Vec<Symbol>,
     pub parameters: Vec<Symbol>,
     pub inputs: Vec<Symbol>,
 }
@@ -60,16 +59,8 @@ impl Scene {
             }
         }
         let mut ex = system.exprs.clone();
-        let mut velocities = Vec::new();
-        for c in &system.coordinates {
-            let v = ex.derivative(c.symbol, 1).ok_or_else(|| {
-                AnimError::Kinematics(format!("the coordinate `{}` has no velocity", c.name))
-            })?;
-            velocities.push(v);
-        }
         let symbols = Symbols {
             coordinates: system.coordinates.iter().map(|c| c.symbol).collect(),
-            velocities,
             parameters: system.parameters.iter().map(|p| p.quantity.symbol).collect(),
             inputs: system.inputs.iter().map(|u| u.symbol).collect(),
         };

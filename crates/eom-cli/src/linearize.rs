@@ -130,6 +130,14 @@ fn unknown(flag: &str, what: &str, name: &str, known: &[String]) -> Failure {
 /// there, and checks that it is an equilibrium (exit 1 with what does not vanish if not).
 pub fn prepare(path: &Path, args: &PointArgs) -> Result<Prepared, Failure> {
     let mut eq = crate::derive_model(path, eom_mech::Method::Lagrange)?;
+    if eq.constraints.is_some() {
+        return Err(Failure::Model(format!(
+            "{}: linearization does not yet take velocity constraints (wheels, knife edges): \
+             the equations would be linearized without them; `eom simulate` integrates the \
+             constrained motion",
+            path.display()
+        )));
+    }
     let n = eq.dof();
     let nx = eq.state.len();
     let parameter_names: Vec<String> =

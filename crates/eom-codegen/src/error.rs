@@ -52,6 +52,9 @@ pub enum CodegenError {
     /// The generated tokens did not parse as Rust (a bug in eom-codegen).
     #[error("generated code does not parse: {0}")]
     Syntax(String),
+    /// The equations have something code generation does not write yet.
+    #[error("{0}")]
+    Unsupported(String),
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io {

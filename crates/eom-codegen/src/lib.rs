@@ -38,6 +38,7 @@
 #![warn(missing_docs)]
 
 pub mod checked_in;
+mod constrained;
 mod docs;
 mod emit;
 mod error;

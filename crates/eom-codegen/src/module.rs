@@ -21,7 +21,7 @@ pub struct Stats {
 
 /// A doc attribute carrying `text` safely (a Rust string literal, escaped). `text` is
 /// Markdown: anything from the model file in it goes through [`plain`].
-fn doc(out: &mut String, text: &str) {
+pub(crate) fn doc(out: &mut String, text: &str) {
     for line in text.lines() {
         let _ = writeln!(out, "#[doc = {:?}]", format!(" {line}"));
     }
@@ -30,7 +30,7 @@ fn doc(out: &mut String, text: &str) {
 /// The locals through which generated code refers to symbols: parameters, coordinates and
 /// inputs by name, a coordinate's rate `dot_<q>` and acceleration `ddot_<q>`, any other
 /// speed by its own name.
-fn leaves(eq: &Equations) -> HashMap<Symbol, String> {
+pub(crate) fn leaves(eq: &Equations) -> HashMap<Symbol, String> {
     let ex = &eq.system.exprs;
     let mut m = HashMap::new();
     for p in &eq.system.parameters {
@@ -52,7 +52,7 @@ fn leaves(eq: &Equations) -> HashMap<Symbol, String> {
 }
 
 /// Which symbols a set of expressions uses.
-fn used(ex: &Exprs, roots: &[Id]) -> Vec<Symbol> {
+pub(crate) fn used(ex: &Exprs, roots: &[Id]) -> Vec<Symbol> {
     let mut all: Vec<Symbol> =
         ex.reachable(roots).into_iter().filter_map(|id| ex.as_sym(id)).collect();
     all.sort_unstable();
@@ -61,7 +61,7 @@ fn used(ex: &Exprs, roots: &[Id]) -> Vec<Symbol> {
 
 /// The statements that bring parameters, coordinates, velocities and inputs into scope as
 /// locals, for the symbols in `need`. `sources` names the arrays: (q, qd, u) or the state.
-fn bindings(
+pub(crate) fn bindings(
     eq: &Equations,
     leaves: &HashMap<Symbol, String>,
     need: &[Symbol],
@@ -114,11 +114,11 @@ fn bindings(
     out
 }
 
-fn array(items: &[String]) -> String {
+pub(crate) fn array(items: &[String]) -> String {
     format!("[{}]", items.join(", "))
 }
 
-fn matrix(rows: &[Vec<String>]) -> String {
+pub(crate) fn matrix(rows: &[Vec<String>]) -> String {
     array(&rows.iter().map(|r| array(r)).collect::<Vec<_>>())
 }
 
@@ -149,8 +149,12 @@ impl Layout {
 /// Generates the module for `eq`, as Rust source (not yet formatted).
 pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats, Vec<usize>) {
     let mut m = Module::new(eq, opts);
+    let constrained = eq.constraints.is_some();
     m.opening();
     m.constants();
+    if constrained {
+        m.constraint_constants();
+    }
     m.params();
     m.model_type();
     let _ = writeln!(m.out, "impl<F: Float> {}<F> {{", m.ty);
@@ -163,18 +167,35 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats, Vec<usiz
     m.cut();
     m.input_matrix();
     m.cut();
-    m.accelerations();
-    m.rhs();
+    if constrained {
+        m.constraint_functions();
+        m.cut();
+        m.dependent_speeds();
+        m.constrained_accelerations();
+        m.constrained_rhs();
+    } else {
+        m.accelerations();
+        m.rhs();
+    }
     m.cut();
     m.energies();
-    m.total_energy();
+    if constrained {
+        m.constrained_energy();
+    } else {
+        m.total_energy();
+    }
     m.cut();
-    if opts.jacobians {
+    // The Jacobians of a constrained model would differentiate through its numeric solves:
+    // not generated yet (`Dynamics::jacobian` says so, and `linearize` differences).
+    if opts.jacobians && !constrained {
         m.jacobians();
     }
     m.cut();
     let _ = writeln!(m.out, "}}");
     m.free_functions();
+    if constrained {
+        m.out.push_str(&crate::constrained::constrained_functions(m.lay.size));
+    }
     m.dynamics();
     let _ = writeln!(m.out, "}}");
     (m.out, m.stats, m.cuts)
@@ -182,23 +203,23 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats, Vec<usiz
 
 /// The module being written: the equations, their expressions as emitted, how the state
 /// shows, and the source so far.
-struct Module<'a> {
-    eq: &'a Equations,
-    opts: &'a Options,
+pub(crate) struct Module<'a> {
+    pub(crate) eq: &'a Equations,
+    pub(crate) opts: &'a Options,
     /// The system's expressions and those generation adds (factored forms, derivatives).
-    ex: Exprs,
+    pub(crate) ex: Exprs,
     /// The expressions as emitted.
-    forms: Forms,
-    lay: Layout,
+    pub(crate) forms: Forms,
+    pub(crate) lay: Layout,
     /// The model's type: its name in camel case.
-    ty: String,
+    pub(crate) ty: String,
     /// The prefix of the generated temporaries.
-    prefix: String,
+    pub(crate) prefix: String,
     /// The locals through which the generated code refers to symbols.
-    leaves: HashMap<Symbol, String>,
+    pub(crate) leaves: HashMap<Symbol, String>,
     /// The source so far.
-    out: String,
-    stats: Stats,
+    pub(crate) out: String,
+    pub(crate) stats: Stats,
     /// Where the impl's methods start, in runs that can be formatted apart (`format.rs`).
     cuts: Vec<usize>,
 }
@@ -235,7 +256,7 @@ impl<'a> Module<'a> {
 
     /// The entries of `M` and then of `F`, as emitted: the block `accelerations` and the
     /// Jacobians evaluate.
-    fn mass_matrix_and_forcing(&self) -> Vec<Id> {
+    pub(crate) fn mass_matrix_and_forcing(&self) -> Vec<Id> {
         let mut mf = self.mass_matrix_entries();
         mf.extend(&self.forms.forcing);
         mf
@@ -251,7 +272,9 @@ impl<'a> Module<'a> {
                 "{}\n\nGenerated by eom from the model `{}`: {}.",
                 plain(&sys.title),
                 sys.name,
-                if self.lay.identity {
+                if self.eq.constraints.is_some() {
+                    "`M(q) ṡ = F(q, s, u)` of the free bodies over all the speeds `s`, with the velocity constraints `A(q) s = b(q)`; state `x = [q, u_i]`, the independent speeds"
+                } else if self.lay.identity {
                     "`M(q) q̈ = F(q, q̇, u)`, state `x = [q, q̇]`"
                 } else {
                     "`M(q) ṡ = F(q, s, u)` over the speeds `s`, `q̇ = W(q) s + w(q)`, state `x = [q, s]`"
@@ -281,11 +304,27 @@ impl<'a> Module<'a> {
             doc(out, "Number of generalized speeds.");
             let _ = writeln!(out, "pub const NS: usize = {};", eq.state.n_speeds());
         }
-        doc(
-            out,
-            if sn == "N" { "Number of states, `2 N`." } else { "Number of states, `N + NS`." },
-        );
-        let _ = writeln!(out, "pub const NX: usize = {};", eq.state.len());
+        match &eq.constraints {
+            Some(c) => {
+                doc(out, "Number of states, `N + NI`: the coordinates and the independent speeds.");
+                let _ = writeln!(
+                    out,
+                    "pub const NX: usize = {};",
+                    eq.dof() + eq.state.n_speeds() - c.dependent.len()
+                );
+            }
+            None => {
+                doc(
+                    out,
+                    if sn == "N" {
+                        "Number of states, `2 N`."
+                    } else {
+                        "Number of states, `N + NS`."
+                    },
+                );
+                let _ = writeln!(out, "pub const NX: usize = {};", eq.state.len());
+            }
+        }
         doc(out, "The coordinates, in order.");
         let names = |v: &mut dyn Iterator<Item = &str>| {
             v.map(|s| format!("{s:?}")).collect::<Vec<_>>().join(", ")
@@ -768,7 +807,9 @@ impl<'a> Module<'a> {
     fn free_functions(&mut self) {
         let ns = self.eq.state.n_speeds();
         let out = &mut self.out;
-        out.push_str(&solve_fn(ns, self.lay.size));
+        if self.eq.constraints.is_none() {
+            out.push_str(&solve_fn(ns, self.lay.size));
+        }
         doc(
             out,
             "A constant in the scalar type (exact for `f32` and `f64`; NaN if unrepresentable).",
@@ -786,8 +827,18 @@ impl<'a> Module<'a> {
         if let Some(cfg) = &self.opts.dynamics_cfg {
             let _ = writeln!(self.out, "#[cfg({cfg})]");
         }
-        let names = (!self.lay.identity).then(|| self.eq.state.names(&self.ex));
-        dynamics_impl(&mut self.out, &self.ty, path, names.as_deref());
+        let mut names = (!self.lay.identity).then(|| self.eq.state.names(&self.ex));
+        if let Some(c) = &self.eq.constraints {
+            let all = self.eq.state.names(&self.ex);
+            let n = self.eq.dof();
+            let mut kept = all[..n].to_vec();
+            kept.extend(
+                c.independent(self.eq.state.n_speeds()).iter().map(|&k| all[n + k].clone()),
+            );
+            names = Some(kept);
+        }
+        let jacobian = self.opts.jacobians && self.eq.constraints.is_none();
+        dynamics_impl(&mut self.out, &self.ty, path, names.as_deref(), jacobian);
     }
 }
 
@@ -807,7 +858,7 @@ struct JacobianTerms {
 }
 
 /// Text of the shared `M`, `F` block (used by the Jacobians too).
-fn mf_block_text(em: &mut Emitter, mf: &[Id], n: usize) -> String {
+pub(crate) fn mf_block_text(em: &mut Emitter, mf: &[Id], n: usize) -> String {
     let codes = em.emit(mf);
     let rows: Vec<Vec<String>> = codes[..n * n].chunks(n).map(|c| c.to_vec()).collect();
     format!(
@@ -975,7 +1026,7 @@ fn terms(ex: &Exprs, e: Id) -> usize {
 }
 
 /// An expression for a doc comment: its text, or for a large sum how many terms it has.
-fn doc_text(ex: &Exprs, e: Id) -> String {
+pub(crate) fn doc_text(ex: &Exprs, e: Id) -> String {
     match terms(ex, e) {
         k if k > DOC_MAX_TERMS => format!("a sum of {k} terms (`eom derive` prints it)"),
         _ if !ex.tree_size_at_most(e, DOC_MAX_NODES) => {
@@ -987,7 +1038,13 @@ fn doc_text(ex: &Exprs, e: Id) -> String {
 
 /// `impl Dynamics for Model<f64>`, for the eom runtime (named by full path). The state's
 /// names are the coordinates' and `<coordinate>_dot`, unless `names` gives them.
-fn dynamics_impl(out: &mut String, ty: &str, path: &str, names: Option<&[String]>) {
+pub(crate) fn dynamics_impl(
+    out: &mut String,
+    ty: &str,
+    path: &str,
+    names: Option<&[String]>,
+    jacobian: bool,
+) {
     let names = match names {
         None => "let mut names: ::std::vec::Vec<::std::string::String> = COORDINATES.iter().map(|c| ::std::string::ToString::to_string(c)).collect();
         names.extend(COORDINATES.iter().map(|c| ::std::format!(\"{c}_dot\")));
@@ -996,6 +1053,23 @@ fn dynamics_impl(out: &mut String, ty: &str, path: &str, names: Option<&[String]
             let list: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
             format!("[{}].iter().map(|c| ::std::string::ToString::to_string(c)).collect()", list.join(", "))
         }
+    };
+    let jacobian = if jacobian {
+        "fn jacobian(&self, _t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {
+        let mut xs = [0.0; NX];
+        xs.copy_from_slice(x);
+        let mut us = [0.0; NU];
+        us.copy_from_slice(u);
+        let ja = self.state_jacobian(&xs, &us);
+        let jb = self.input_jacobian(&xs, &us);
+        for i in 0..NX {
+            a[i * NX..(i + 1) * NX].copy_from_slice(&ja[i]);
+            b[i * NU..(i + 1) * NU].copy_from_slice(&jb[i]);
+        }
+        true
+    }"
+    } else {
+        ""
     };
     let _ = writeln!(
         out,
@@ -1015,19 +1089,7 @@ fn dynamics_impl(out: &mut String, ty: &str, path: &str, names: Option<&[String]
         us.copy_from_slice(u);
         dx.copy_from_slice(&{ty}::<f64>::rhs(self, &xs, &us));
     }}
-    fn jacobian(&self, _t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {{
-        let mut xs = [0.0; NX];
-        xs.copy_from_slice(x);
-        let mut us = [0.0; NU];
-        us.copy_from_slice(u);
-        let ja = self.state_jacobian(&xs, &us);
-        let jb = self.input_jacobian(&xs, &us);
-        for i in 0..NX {{
-            a[i * NX..(i + 1) * NX].copy_from_slice(&ja[i]);
-            b[i * NU..(i + 1) * NU].copy_from_slice(&jb[i]);
-        }}
-        true
-    }}
+    {jacobian}
 }}"
     );
 }

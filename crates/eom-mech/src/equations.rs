@@ -97,6 +97,10 @@ pub struct Equations {
     pub frames: Vec<crate::FrameTerms>,
     /// Each load's virtual work (every method computes it).
     pub loads: Vec<LoadTerms>,
+    /// The velocity constraints `A(q) u = b(q)` and the dependent speeds they determine
+    /// (`None` without constraints). `M` and `F` above are over all the speeds, free; the
+    /// motion is theirs with the constraint forces that keep `A u = b`.
+    pub constraints: Option<crate::Constraints>,
     /// The steps particular to the method that derived the equations.
     pub derivation: Derivation,
 }

@@ -277,6 +277,17 @@ pub enum MechError {
     /// Kane's method as eom writes it does not apply to the system.
     #[error("Kane's method needs {0}")]
     NotForKane(String),
+    /// A velocity constraint or wheel that cannot be used as it is.
+    #[error("{what}")]
+    Constraint {
+        /// What is wrong.
+        what: String,
+        /// What to do.
+        hint: String,
+        /// The wheel or constraint it concerns, by name; `None` for the dependent speeds or
+        /// the constraints as a whole.
+        of: Option<String>,
+    },
     /// An expression could not be evaluated (a missing value or a division by zero).
     #[error("{0}")]
     Eval(#[from] eom_sym::SymError),

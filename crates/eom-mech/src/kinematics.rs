@@ -73,13 +73,18 @@ impl Frames {
         Frames(crate::space::frame_terms(ex, &system.frames).unwrap_or_default())
     }
 
+    /// Every frame's terms.
+    pub(crate) fn all(&self) -> &[FrameTerms] {
+        &self.0
+    }
+
     /// The rotation to the ground of the frame `name` (`None`: the ground).
-    fn rotation(&self, name: Option<&str>) -> Option<&crate::Mat3> {
+    pub(crate) fn rotation(&self, name: Option<&str>) -> Option<&crate::Mat3> {
         crate::space::to_ground(&self.0, name)
     }
 
     /// The angular velocity of a body in ground components (`None`: a point mass).
-    fn angular_velocity(&self, ex: &mut Exprs, body: &Body) -> Option<Vec3> {
+    pub(crate) fn angular_velocity(&self, ex: &mut Exprs, body: &Body) -> Option<Vec3> {
         let f = self.0.iter().find(|f| Some(&f.name) == body.frame.as_ref())?;
         Some(crate::space::mat_vec(ex, &f.to_ground, &f.angular_velocity))
     }

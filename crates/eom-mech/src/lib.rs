@@ -52,6 +52,7 @@ pub mod chain;
 mod check;
 mod compare;
 mod composite;
+mod constraint;
 mod energy;
 mod equations;
 mod error;
@@ -74,6 +75,10 @@ mod terms;
 mod virtual_work;
 
 pub use compare::{Agreement, compare};
+pub use constraint::{
+    ConstraintRow, Constraints, RowOrigin, VelocityConstraint, Wheel, WheelContact,
+    check_velocity_constraints,
+};
 pub use equations::{
     BodyTerms, BodyTorque, Derivation, Equations, Form, LagrangeTerms, LoadClass, LoadTerms,
     Method, PointForce,

@@ -155,6 +155,7 @@ impl Skeleton {
         mut derivation: Derivation,
     ) -> Result<Equations, MechError> {
         let (mut kinetic, mut dissipation) = (energies.kinetic, energies.dissipation);
+        let mut in_speeds = None;
         if !self.sys.speeds.is_empty() {
             // In the declared speeds (`crate::speeds`), within a bound of its own.
             let form = self.form;
@@ -178,7 +179,7 @@ impl Skeleton {
             generalized_forces = change.rows(ex, &q);
             dissipation = change.of(ex, dissipation);
             change.derivation(ex, &mut derivation);
-            self.state = change.state;
+            self.state = change.state.clone();
             let over = ex.over_budget();
             ex.restore_budget(outer);
             if over {
@@ -192,7 +193,16 @@ impl Skeleton {
                     at: None,
                 });
             }
+            in_speeds = Some(change);
         }
+        let constraints = if self.sys.wheels.is_empty() && self.sys.velocity_constraints.is_empty()
+        {
+            None
+        } else {
+            let system = self.sys.clone();
+            let (ex, form) = (&mut self.sys.exprs, self.form);
+            crate::constraint::constraints(ex, &system, &self.state, in_speeds.as_ref(), form)?
+        };
         let inputs: Vec<Symbol> = self.sys.inputs.iter().map(|u| u.symbol).collect();
         let form = self.form;
         let input_matrix = input_matrix(self.ex(), &forcing, &inputs, form);
@@ -209,6 +219,7 @@ impl Skeleton {
             bodies: energies.bodies,
             frames: energies.frames,
             loads: energies.loads,
+            constraints,
             derivation,
             system: self.sys,
         };

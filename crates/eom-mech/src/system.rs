@@ -197,6 +197,12 @@ pub struct System {
     pub joints: Vec<Joint>,
     /// Contacts of bodies with the ground (Newton–Euler: their reaction forces).
     pub contacts: Vec<Contact>,
+    /// Wheels that roll without slip on the ground plane (velocity constraints).
+    pub wheels: Vec<crate::Wheel>,
+    /// Velocity constraints the model writes, linear in the speeds.
+    pub velocity_constraints: Vec<crate::VelocityConstraint>,
+    /// The dependent speeds the model declares (empty: eom chooses them).
+    pub dependent_speeds: Vec<Symbol>,
     /// How the model is drawn, where it says so (a model file's `[[shapes]]`): no method
     /// derives anything from them; an animation draws them instead of the default shapes
     /// of their bodies.
@@ -229,6 +235,9 @@ impl System {
             loads: Vec::new(),
             joints: Vec::new(),
             contacts: Vec::new(),
+            wheels: Vec::new(),
+            velocity_constraints: Vec::new(),
+            dependent_speeds: Vec::new(),
             shapes: Vec::new(),
             source: None,
         }

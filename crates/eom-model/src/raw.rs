@@ -35,6 +35,11 @@ pub(crate) struct RawModel {
     #[serde(default)]
     pub contacts: Vec<Spanned<RawContact>>,
     #[serde(default)]
+    pub wheels: Vec<Spanned<RawWheel>>,
+    #[serde(default)]
+    pub constraints: Vec<Spanned<RawConstraint>>,
+    pub dependent: Option<Spanned<Vec<Text>>>,
+    #[serde(default)]
     pub shapes: Vec<Spanned<RawShape>>,
 }
 
@@ -155,6 +160,26 @@ pub(crate) struct RawJoint {
     pub at: Option<Text>,
     pub frame: Option<Text>,
     pub axis: Option<Text>,
+}
+
+/// A wheel that rolls without slip on the ground plane.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawWheel {
+    pub name: Text,
+    pub body: Text,
+    pub axle: Text,
+    pub radius: Text,
+    pub description: Option<Text>,
+}
+
+/// A velocity constraint, `velocity = 0`.
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawConstraint {
+    pub name: Text,
+    pub velocity: Text,
+    pub description: Option<Text>,
 }
 
 /// A body's contact with the ground.

@@ -21,11 +21,14 @@ extern crate std;
 
 include!("cart_pole.rs");
 include!("cart_pole_shapes.rs");
+include!("chaplygin_sleigh.rs");
 include!("double_pendulum.rs");
 include!("heavy_top.rs");
 include!("heavy_top_body_rates.rs");
+include!("rolling_disc.rs");
 include!("rrr_arm.rs");
 include!("spherical_pendulum.rs");
+include!("two_wheeled_robot.rs");
 include!("wheel_rod.rs");
 include!("wheel_rod_couple.rs");
 include!("wheel_rod_friction.rs");

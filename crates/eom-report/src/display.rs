@@ -63,6 +63,21 @@ pub(crate) fn displayed(eq: &Equations) -> Cow<'_, Equations> {
         l.potential.iter_mut().chain(&mut l.dissipation).for_each(&mut show);
         l.generalized.iter_mut().for_each(&mut show);
     }
+    if let Some(c) = &mut d.constraints {
+        for r in c.rows.iter_mut().chain(&mut c.redundant) {
+            show(&mut r.expression);
+        }
+        c.matrix
+            .iter_mut()
+            .flatten()
+            .chain(&mut c.rhs)
+            .chain(&mut c.acceleration)
+            .for_each(&mut show);
+        for w in &mut c.wheels {
+            w.axle.iter_mut().chain(&mut w.to_contact).for_each(&mut show);
+            show(&mut w.scale);
+        }
+    }
     Cow::Owned(d)
 }
 

@@ -43,6 +43,9 @@ pub fn json(eq: &Equations) -> Value {
         }
         out["kinematic"] = Value::Object(kinematic);
     }
+    if let Some(c) = crate::constraints::json(eq) {
+        out["constraints"] = c;
+    }
     if eq.form == eom_mech::Form::Working {
         // Equations too large for the canonical form say so (see `display`).
         out["form"] = Value::String("working".into());

@@ -48,6 +48,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod constraints;
 mod display;
 mod doc;
 mod json;
@@ -91,6 +92,7 @@ pub fn text(eq: &Equations) -> String {
         }
         Method::Lagrange => {}
     }
+    out.push_str(&constraints::text(eq));
     out
 }
 

@@ -125,8 +125,15 @@ pub(crate) fn head(eq: &Equations, how: &str) -> Document {
     let q: Vec<String> = sys.coordinates.iter().map(|c| ex.symbol_latex(c.symbol)).collect();
     let mut d = Document { title: format!("{} (`{}`)", sys.title, sys.name), blocks: Vec::new() };
 
+    let state = if eq.constraints.is_some() {
+        "$[q, u_i]$, the coordinates and the independent speeds (see the velocity constraints)"
+    } else if sys.speeds.is_empty() {
+        "$[q, \\dot q]$"
+    } else {
+        "$[q, w]$, the coordinates and the declared speeds"
+    };
     d.para(format!(
-        "{how}. The generalized coordinates are {}; the state is $[q, \\dot q]$.",
+        "{how}. The generalized coordinates are {}; the state is {state}.",
         list(&q.iter().map(|s| format!("${s}$")).collect::<Vec<_>>())
     ));
 
@@ -268,6 +275,7 @@ pub(crate) fn equations_of_motion(d: &mut Document, eq: &Equations) {
         lines.push(format!("R &= {}", tex(ex, eq.dissipation)));
     }
     d.math(lines);
+    crate::constraints::section(d, eq);
 }
 
 /// The declared speeds and their kinematic equations `q̇ = W(q) w`.

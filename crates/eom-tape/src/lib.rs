@@ -5,7 +5,9 @@
 //! and the parameters (so parameters can change without recompiling), and implements
 //! [`eom_sim::Dynamics`] over the equations' [`State`](eom_mech::State) `x = [q, u]`:
 //! `ẋ = [q̇(q, u), M⁻¹F]`, with `M u̇ = F` solved by a Cholesky factorization at every call
-//! (no allocation per call).
+//! (no allocation per call). With velocity constraints the state holds the independent
+//! speeds: each call solves the dependent ones and reduces `M`, `F` to them numerically
+//! (`constrained`).
 //!
 //! ```
 //! use eom_mech::chain::{Base, chain};
@@ -24,8 +26,12 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod constrained;
+
 use std::cell::RefCell;
 
+use constrained::Reduction;
+pub use constrained::multipliers_route;
 use eom_mech::Equations;
 use eom_sim::Dynamics;
 use eom_sym::{Id, SymError, Symbol, Tape};
@@ -69,11 +75,17 @@ pub struct TapeModel {
     names: Vec<String>,
     input_names: Vec<String>,
     parameter_names: Vec<String>,
-    /// Tape inputs: state, inputs, parameters.
+    /// With velocity constraints: the split of the speeds, and the tape of `A` and `b`.
+    constrained: Option<(Reduction, Tape)>,
+    /// Tape inputs: coordinates, all speeds, inputs, parameters.
     args: RefCell<Vec<f64>>,
     scratch: RefCell<Vec<f64>>,
     out: RefCell<Vec<f64>>,
     work: RefCell<Vec<f64>>,
+    /// `A` and `b` of the constraints, and their tape's scratch.
+    constraint_out: RefCell<(Vec<f64>, Vec<f64>)>,
+    /// The reduction's work arrays.
+    reduction: RefCell<constrained::Scratch>,
 }
 
 impl Clone for TapeModel {
@@ -84,6 +96,7 @@ impl Clone for TapeModel {
             ns: self.ns,
             nu: self.nu,
             kinematic: self.kinematic,
+            constrained: self.constrained.clone(),
             names: self.names.clone(),
             input_names: self.input_names.clone(),
             parameter_names: self.parameter_names.clone(),
@@ -91,6 +104,8 @@ impl Clone for TapeModel {
             scratch: RefCell::new(self.scratch.borrow().clone()),
             out: RefCell::new(self.out.borrow().clone()),
             work: RefCell::new(self.work.borrow().clone()),
+            constraint_out: RefCell::new(self.constraint_out.borrow().clone()),
+            reduction: RefCell::new(self.reduction.borrow().clone()),
         }
     }
 }
@@ -113,19 +128,42 @@ impl TapeModel {
         if kinematic {
             outputs.extend(state.kinematic.iter().copied());
         }
+        let constrained = match &eq.constraints {
+            None => None,
+            Some(c) => {
+                outputs.extend(c.acceleration.iter().copied());
+                let mut ab: Vec<Id> = c.matrix.iter().flatten().copied().collect();
+                ab.extend(c.rhs.iter().copied());
+                let tape = Tape::compile(&sys.exprs, &inputs, &ab)?;
+                Some((Reduction::new(c, ns), tape))
+            }
+        };
         let tape = Tape::compile(&sys.exprs, &inputs, &outputs)?;
         let mut args = vec![0.0; state.len() + nu];
         args.extend(sys.parameters.iter().map(|p| p.value));
+        let mut names = state.names(&sys.exprs);
+        if let Some((r, _)) = &constrained {
+            // The state holds the independent speeds only.
+            let speeds = names.split_off(n);
+            names.extend(r.independent.iter().map(|&k| speeds[k].clone()));
+        }
+        let ab_len = constrained.as_ref().map_or(0, |(_, t)| t.n_outputs());
+        let ab_scratch = constrained.as_ref().map_or_else(Vec::new, |(_, t)| t.new_scratch());
         Ok(TapeModel {
             scratch: RefCell::new(tape.new_scratch()),
             out: RefCell::new(vec![0.0; outputs.len()]),
             work: RefCell::new(vec![0.0; ns * ns + ns]),
+            constraint_out: RefCell::new((vec![0.0; ab_len], ab_scratch)),
+            reduction: RefCell::new(
+                constrained.as_ref().map_or_else(Default::default, |(r, _)| r.scratch()),
+            ),
             tape,
             n,
             ns,
             nu,
             kinematic,
-            names: state.names(&sys.exprs),
+            constrained,
+            names,
             input_names: sys.inputs.iter().map(|u| u.name.clone()).collect(),
             parameter_names: sys.parameters.iter().map(|p| p.quantity.name.clone()).collect(),
             args: RefCell::new(args),
@@ -150,59 +188,152 @@ impl TapeModel {
         self.n
     }
 
-    /// Number of generalized speeds (the size of `M`, and of [`TapeModel::accelerations`]).
+    /// Number of generalized speeds (the size of `M`).
     pub fn n_speeds(&self) -> usize {
         self.ns
+    }
+
+    /// Number of speeds in the state, the size of [`TapeModel::accelerations`]: the
+    /// independent ones where velocity constraints make others dependent.
+    pub fn n_independent(&self) -> usize {
+        self.ns - self.constrained.as_ref().map_or(0, |(r, _)| r.rows())
     }
 
     /// `K + Π` at the state `x`.
     pub fn energy(&self, x: &[f64]) -> f64 {
         let u = vec![0.0; self.nu];
-        self.evaluate(x, &u);
+        if !self.evaluate(x, &u) {
+            return f64::NAN;
+        }
         let out = self.out.borrow();
         let k = self.ns * self.ns + self.ns;
         out[k] + out[k + 1]
     }
 
-    /// Evaluates the tape at (x, u) into `self.out`.
-    fn evaluate(&self, x: &[f64], u: &[f64]) {
-        let mut args = self.args.borrow_mut();
-        let nx = self.n + self.ns;
-        args[..nx].copy_from_slice(x);
-        args[nx..nx + self.nu].copy_from_slice(u);
-        self.tape.eval(&args, &mut self.scratch.borrow_mut(), &mut self.out.borrow_mut());
+    /// All the speeds at the state `x` (with constraints, the dependent ones solved from
+    /// them; NaN where they cannot be).
+    pub fn speeds(&self, x: &[f64]) -> Vec<f64> {
+        let u = vec![0.0; self.nu];
+        if !self.evaluate(x, &u) {
+            return vec![f64::NAN; self.ns];
+        }
+        self.args.borrow()[self.n..self.n + self.ns].to_vec()
     }
 
-    /// `u̇` (the speeds' rates; `q̈` where the speeds are `q̇`) at (x, u) into `qdd`;
-    /// false when `M` is not positive definite there.
-    pub fn accelerations(&self, x: &[f64], u: &[f64], qdd: &mut [f64]) -> bool {
-        self.evaluate(x, u);
+    /// Evaluates the tape at (x, u) into `self.out`, the dependent speeds solved first;
+    /// false where they cannot be (`A_d` singular).
+    fn evaluate(&self, x: &[f64], u: &[f64]) -> bool {
+        let mut args = self.args.borrow_mut();
+        let (n, ns) = (self.n, self.ns);
+        args[..n].copy_from_slice(&x[..n]);
+        let at = n + ns;
+        args[at..at + self.nu].copy_from_slice(u);
+        let mut solved = true;
+        match &self.constrained {
+            None => args[n..at].copy_from_slice(&x[n..at]),
+            Some((r, tape)) => {
+                for (j, &k) in r.independent.iter().enumerate() {
+                    args[n + k] = x[n + j];
+                }
+                for &k in &r.dependent {
+                    args[n + k] = 0.0;
+                }
+                let mut c = self.constraint_out.borrow_mut();
+                let (ab, scratch) = &mut *c;
+                tape.eval(&args, scratch, ab);
+                let (a, b) = ab.split_at(r.rows() * ns);
+                let w = &mut self.reduction.borrow_mut();
+                solved = r.dependent_speeds(a, b, &mut args[n..at], w);
+            }
+        }
+        self.tape.eval(&args, &mut self.scratch.borrow_mut(), &mut self.out.borrow_mut());
+        solved
+    }
+
+    /// `M̃` and `F̃` at the evaluated state into `work` (`M` and `F` themselves without
+    /// constraints); the size of `M̃`, or `None` where the constraints cannot be solved.
+    fn reduced(&self, work: &mut [f64]) -> Option<usize> {
         let out = self.out.borrow();
-        let n = self.ns;
-        let mut work = self.work.borrow_mut();
-        let (m, f) = work.split_at_mut(n * n);
-        m.copy_from_slice(&out[..n * n]);
-        f.copy_from_slice(&out[n * n..n * n + n]);
-        if !cholesky_solve(m, f, n) {
+        let ns = self.ns;
+        let Some((r, _)) = &self.constrained else {
+            work[..ns * ns + ns].copy_from_slice(&out[..ns * ns + ns]);
+            return Some(ns);
+        };
+        let (m, ni) = (r.rows(), ns - r.rows());
+        let g_at = ns * ns + ns + 2 + if self.kinematic { self.n } else { 0 };
+        let g = &out[g_at..g_at + m];
+        let c = self.constraint_out.borrow();
+        let a = &c.0[..m * ns];
+        let (mt, rest) = work.split_at_mut(ni * ni);
+        let mf = out[..ns * ns + ns].split_at(ns * ns);
+        let w = &mut self.reduction.borrow_mut();
+        r.reduce(mf, (a, g), (mt, &mut rest[..ni]), w).then_some(ni)
+    }
+
+    /// `u̇` (the rates of the speeds of the state; `q̈` where the speeds are `q̇`) at
+    /// (x, u) into `qdd`; false when `M` (with constraints, `M̃ = Tᵀ M T`) is not positive
+    /// definite there, or the dependent speeds cannot be solved.
+    pub fn accelerations(&self, x: &[f64], u: &[f64], qdd: &mut [f64]) -> bool {
+        if !self.evaluate(x, u) {
             return false;
         }
-        qdd.copy_from_slice(f);
+        let mut work = self.work.borrow_mut();
+        let Some(n) = self.reduced(&mut work) else { return false };
+        let (m, f) = work.split_at_mut(n * n);
+        if !cholesky_solve(m, &mut f[..n], n) {
+            return false;
+        }
+        qdd.copy_from_slice(&f[..n]);
         true
     }
 
-    /// Where `M` is not positive definite at `(x, u)`: the speed of the first pivot of its
-    /// Cholesky factorization that is not positive (`M` restricted to the speeds up to it
-    /// is singular: with these values nothing of mass moves that speed apart from the
-    /// speeds before it), and whether `M` is finite there. `None` where `M` is positive
-    /// definite.
-    pub fn singular_mass_matrix(&self, x: &[f64], u: &[f64]) -> Option<Singular> {
-        self.evaluate(x, u);
+    /// With velocity constraints, the rates of all the speeds and the multipliers `λ` of
+    /// `M u̇ = F + Aᵀ λ` at (x, u), by Lagrange's equations with multipliers
+    /// ([`multipliers_route`]); `None` without constraints or where they cannot be solved.
+    pub fn multipliers(&self, x: &[f64], u: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+        let (r, _) = self.constrained.as_ref()?;
+        if !self.evaluate(x, u) {
+            return None;
+        }
+        let (ns, m) = (self.ns, r.rows());
         let out = self.out.borrow();
-        let n = self.ns;
-        let mut m = out[..n * n].to_vec();
+        let g_at = ns * ns + ns + 2 + if self.kinematic { self.n } else { 0 };
+        let c = self.constraint_out.borrow();
+        let (mut udot, mut lambda) = (vec![0.0; ns], vec![0.0; m]);
+        let (mass, forcing) = out[..ns * ns + ns].split_at(ns * ns);
+        multipliers_route(
+            mass,
+            forcing,
+            &c.0[..m * ns],
+            &out[g_at..g_at + m],
+            &mut udot,
+            &mut lambda,
+        )
+        .then_some((udot, lambda))
+    }
+
+    /// Where `M` (with constraints, `M̃`) is not positive definite at `(x, u)`: the speed
+    /// of the first pivot of its Cholesky factorization that is not positive (`M`
+    /// restricted to the speeds up to it is singular: with these values nothing of mass
+    /// moves that speed apart from the speeds before it), and whether `M` is finite there.
+    /// `None` where `M` is positive definite (or the constraints cannot be solved).
+    pub fn singular_mass_matrix(&self, x: &[f64], u: &[f64]) -> Option<Singular> {
+        if !self.evaluate(x, u) {
+            return None;
+        }
+        let mut work = self.work.borrow_mut();
+        let n = self.reduced(&mut work)?;
+        let mut m = work[..n * n].to_vec();
         let finite = m.iter().all(|v| v.is_finite());
         let speed = cholesky(&mut m, n)?;
         Some(Singular { speed: self.names[self.n + speed].clone(), finite })
+    }
+
+    /// Whether the dependent speeds can be solved at the state `x` (always, without
+    /// constraints).
+    pub fn constraints_solvable(&self, x: &[f64]) -> bool {
+        let u = vec![0.0; self.nu];
+        self.evaluate(x, &u)
     }
 }
 
@@ -270,7 +401,7 @@ fn substitute(m: &[f64], b: &mut [f64], n: usize) {
 
 impl Dynamics for TapeModel {
     fn n_states(&self) -> usize {
-        self.n + self.ns
+        self.n + self.n_independent()
     }
     fn n_inputs(&self) -> usize {
         self.nu
@@ -278,8 +409,8 @@ impl Dynamics for TapeModel {
     fn rhs(&self, _t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let (n, ns) = (self.n, self.ns);
         if !self.accelerations(x, u, &mut dx[n..]) {
-            // A singular mass matrix: the integrator reports the non-finite derivative
-            // with the time and state.
+            // A singular mass matrix (or constraints that cannot be solved): the integrator
+            // reports the non-finite derivative with the time and state.
             dx[n..].fill(f64::NAN);
         }
         if self.kinematic {
@@ -287,7 +418,8 @@ impl Dynamics for TapeModel {
             let at = ns * ns + ns + 2;
             dx[..n].copy_from_slice(&self.out.borrow()[at..at + n]);
         } else {
-            dx[..n].copy_from_slice(&x[n..n + ns]);
+            // q̇ = u, all the speeds (the dependent ones solved).
+            dx[..n].copy_from_slice(&self.args.borrow()[n..n + ns]);
         }
     }
     fn state_names(&self) -> Vec<String> {

@@ -13,6 +13,7 @@ mod read;
 mod shapes;
 mod space;
 mod space_joints;
+mod wheels;
 
 use std::collections::{HashMap, HashSet};
 use std::ops::Range;
@@ -218,6 +219,7 @@ impl<'a> Loader<'a> {
         for c in &raw.contacts {
             self.contact(c);
         }
+        self.velocity_constraints(raw);
         if self.spatial {
             for s in &raw.shapes {
                 self.diags.push(
@@ -233,6 +235,7 @@ impl<'a> Loader<'a> {
             self.check_coordinates_move(raw);
         }
         self.check_constraints();
+        self.check_velocity_constraints(raw);
     }
 }
 

@@ -1,0 +1,296 @@
+//! The generated module of a model with velocity constraints (`eom_mech::Constraints`):
+//! `mass_matrix` and `forcing` of the free bodies over all `NS` speeds as for any model,
+//! and besides them `constraints` (`A`, `b`), `constraint_acceleration` (`g` of
+//! `A u̇ = g`), `speeds` (the dependent speeds solved from the state's independent ones)
+//! and `accelerations` that reduce `M u̇ = F` to the independent speeds numerically:
+//!
+//! ```text
+//! A_d [C β] = [−A_i g],  (Tᵀ M T) u̇_i = Tᵀ (F − M [0; β]),  u̇_d = C u̇_i + β,
+//! ```
+//!
+//! with `T = [1; C]`. `A_d` is solved by LU with partial pivoting and `Tᵀ M T` by LDLᵀ, in
+//! loops over the sizes `NC` and `NI`, so nothing divides by an entry of `A` that vanishes
+//! somewhere (the trap of a symbolic solve). The state is `x = [q, u_i]`, `NX = N + NI`.
+
+use std::fmt::Write;
+
+use eom_mech::Constraints;
+use eom_sym::Id;
+
+use crate::emit::Emitter;
+use crate::module::{Module, array, bindings, doc, matrix, mf_block_text, used};
+
+impl Module<'_> {
+    fn constraints_of(&self) -> &Constraints {
+        self.eq.constraints.as_ref().expect("a constrained model")
+    }
+
+    /// `NC`, `NI`, `DEPENDENT`, `INDEPENDENT`.
+    pub(crate) fn constraint_constants(&mut self) {
+        let c = self.constraints_of();
+        let ns = self.eq.state.n_speeds();
+        let (dep, ind) = (c.dependent.clone(), c.independent(ns));
+        let list = |v: &[usize]| v.iter().map(usize::to_string).collect::<Vec<_>>().join(", ");
+        let out = &mut self.out;
+        doc(out, "Number of velocity constraints (independent rows of `A u = b`).");
+        let _ = writeln!(out, "pub const NC: usize = {};", dep.len());
+        doc(out, "Number of independent speeds, which the state holds.");
+        let _ = writeln!(out, "pub const NI: usize = {};", ind.len());
+        doc(out, "The dependent speeds, as indices into the speeds.");
+        let _ = writeln!(out, "pub const DEPENDENT: [usize; NC] = [{}];", list(&dep));
+        doc(out, "The independent speeds, as indices into the speeds.");
+        let _ = writeln!(out, "pub const INDEPENDENT: [usize; NI] = [{}];", list(&ind));
+    }
+
+    /// `constraints`: `A(q)` and `b(q)`; `constraint_acceleration`: `g(q, s)`.
+    pub(crate) fn constraint_functions(&mut self) {
+        let c = self.constraints_of().clone();
+        let (sn, sp) = (self.lay.size, self.lay.arg);
+        let mut d =
+            String::from("The velocity constraints `A(q) s = b(q)`, one row each:\n\n```text\n");
+        for r in &c.rows {
+            let _ =
+                writeln!(d, "{}: {} = 0", r.name, crate::module::doc_text(&self.ex, r.expression));
+        }
+        d.push_str("```");
+        doc(&mut self.out, &d);
+        let mut roots: Vec<Id> = c.matrix.iter().flatten().copied().collect();
+        roots.extend(&c.rhs);
+        let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
+        let codes = em.emit(&roots);
+        let ns = self.eq.state.n_speeds();
+        let nc = c.rows.len();
+        let out = &mut self.out;
+        let _ =
+            writeln!(out, "pub fn constraints(&self, q: &[F; N]) -> ([[F; {sn}]; NC], [F; NC]) {{");
+        out.push_str(&bindings(
+            self.eq,
+            &self.leaves,
+            &used(&self.ex, &roots),
+            "q",
+            None,
+            None,
+            false,
+        ));
+        out.push_str(&em.lines.join("\n"));
+        let rows: Vec<Vec<String>> = codes[..nc * ns].chunks(ns).map(<[String]>::to_vec).collect();
+        let _ = writeln!(out, "\n({}, {})\n}}", matrix(&rows), array(&codes[nc * ns..]));
+
+        doc(
+            &mut self.out,
+            "`g(q, s)` of `A u̇ = g`: the constraints differentiated along the motion.",
+        );
+        let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
+        let codes = em.emit(&c.acceleration);
+        let out = &mut self.out;
+        let _ = writeln!(
+            out,
+            "pub fn constraint_acceleration(&self, q: &[F; N], {sp}: &[F; {sn}]) -> [F; NC] {{"
+        );
+        let need = used(&self.ex, &c.acceleration);
+        out.push_str(&bindings(self.eq, &self.leaves, &need, "q", Some(sp), None, false));
+        out.push_str(&em.lines.join("\n"));
+        let _ = writeln!(out, "\n{}\n}}", array(&codes));
+    }
+
+    /// `speeds`: all the speeds at the state, the dependent ones solved.
+    pub(crate) fn dependent_speeds(&mut self) {
+        let sn = self.lay.size;
+        let out = &mut self.out;
+        doc(
+            out,
+            "All the speeds at the state `x = [q, u_i]`: the independent ones as they are, the dependent ones solved from `A_d u_d = b − A_i u_i` (NaN where `A_d` is singular).",
+        );
+        let _ = writeln!(
+            out,
+            "pub fn speeds(&self, x: &[F; NX]) -> [F; {sn}] {{
+let mut q = [F::zero(); N];
+q.copy_from_slice(&x[..N]);
+let (a, b) = self.constraints(&q);
+let mut s = [F::zero(); {sn}];
+for (j, &k) in INDEPENDENT.iter().enumerate() {{ s[k] = x[N + j]; }}
+let mut ad = [[F::zero(); NC]; NC];
+let mut rhs = [[F::zero(); 1]; NC];
+for r in 0..NC {{
+    for (j, &k) in DEPENDENT.iter().enumerate() {{ ad[r][j] = a[r][k]; }}
+    let mut v = b[r];
+    for &k in INDEPENDENT.iter() {{ v = v - a[r][k] * s[k]; }}
+    rhs[r][0] = v;
+}}
+let ok = lu_solve(&mut ad, &mut rhs);
+for (j, &k) in DEPENDENT.iter().enumerate() {{ s[k] = if ok {{ rhs[j][0] }} else {{ F::nan() }}; }}
+s
+}}"
+        );
+    }
+
+    /// `accelerations`: the rates of all the speeds, the equations reduced to the
+    /// independent ones numerically.
+    pub(crate) fn constrained_accelerations(&mut self) {
+        let (sn, sp) = (self.lay.size, self.lay.arg);
+        let mf = self.mass_matrix_and_forcing();
+        doc(
+            &mut self.out,
+            "The rates of all the speeds at `(q, s)` with `s` satisfying the constraints: `M u̇ = F` reduced to the independent speeds, `(Tᵀ M T) u̇_i = Tᵀ (F − M [0; β])` with `T = [1; C]`, `A_d [C β] = [−A_i g]`, solved numerically (never a symbolic inverse), and `u̇_d = C u̇_i + β`.",
+        );
+        let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
+        let block = mf_block_text(&mut em, &mf, self.eq.state.n_speeds());
+        self.stats.rhs_ops = em.ops;
+        let out = &mut self.out;
+        let _ = writeln!(
+            out,
+            "#[inline]\npub fn accelerations(&self, q: &[F; N], {sp}: &[F; {sn}], u: &[F; NU]) -> [F; {sn}] {{"
+        );
+        let need = used(&self.ex, &mf);
+        out.push_str(&bindings(self.eq, &self.leaves, &need, "q", Some(sp), Some("u"), false));
+        out.push_str(&block);
+        let _ = writeln!(
+            out,
+            "let (a, _) = self.constraints(q);
+let g = self.constraint_acceleration(q, {sp});
+reduce(&eom_m, &eom_f, &a, &g)
+}}"
+        );
+    }
+
+    /// `rhs`: `ẋ = [q̇, u̇_i]`.
+    pub(crate) fn constrained_rhs(&mut self) {
+        let eq = self.eq;
+        let n = eq.state.n_coordinates();
+        doc(
+            &mut self.out,
+            "The state-space right-hand side `ẋ = [q̇, u̇_i]` for the state `x = [q, u_i]`, the dependent speeds solved from the constraints.",
+        );
+        let _ = writeln!(
+            self.out,
+            "pub fn rhs(&self, x: &[F; NX], u: &[F; NU]) -> [F; NX] {{
+let mut q = [F::zero(); N];
+q.copy_from_slice(&x[..N]);
+let s = self.speeds(x);
+let eom_a = self.accelerations(&q, &s, u);"
+        );
+        let items: Vec<String> = if self.lay.identity {
+            (0..n).map(|i| format!("s[{i}]")).collect()
+        } else {
+            let kinematic = &eq.state.kinematic;
+            let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
+            let codes = em.emit(kinematic);
+            let need = used(&self.ex, kinematic);
+            let out = &mut self.out;
+            out.push_str(&bindings(eq, &self.leaves, &need, "(&q)", Some("(&s)"), None, false));
+            out.push_str(&em.lines.join("\n"));
+            out.push('\n');
+            codes
+        };
+        let out = &mut self.out;
+        let _ = writeln!(out, "let mut dx = [F::zero(); NX];");
+        for (i, e) in items.iter().enumerate() {
+            let _ = writeln!(out, "dx[{i}] = {e};");
+        }
+        let _ = writeln!(
+            out,
+            "for (j, &k) in INDEPENDENT.iter().enumerate() {{ dx[N + j] = eom_a[k]; }}\ndx\n}}"
+        );
+    }
+
+    /// `energy`: `K + Π` at the state, the dependent speeds solved.
+    pub(crate) fn constrained_energy(&mut self) {
+        doc(
+            &mut self.out,
+            "The total mechanical energy `K + Π` at the state `x = [q, u_i]`, the dependent speeds solved from the constraints.",
+        );
+        let _ = writeln!(
+            self.out,
+            "pub fn energy(&self, x: &[F; NX]) -> F {{ let mut q = [F::zero(); N]; q.copy_from_slice(&x[..N]); let s = self.speeds(x); self.kinetic_energy(&q, &s) + self.potential_energy(&q) }}"
+        );
+    }
+}
+
+/// The numeric solves of a constrained module: `lu_solve` (`A_d`) and `reduce` (the
+/// reduced equations, LDLᵀ), generic over the sizes.
+pub(crate) fn constrained_functions(sn: &str) -> String {
+    format!(
+        "#[doc = \" Solves `A X = B` in place by LU with partial pivoting (`X` into `b`); false where `A` is singular.\"]
+#[allow(dead_code)]
+fn lu_solve<F: Float, const R: usize, const K: usize>(a: &mut [[F; R]; R], b: &mut [[F; K]; R]) -> bool {{
+    let mut scale = F::zero();
+    for row in a.iter() {{ for &v in row.iter() {{ scale = scale.max(v.abs()); }} }}
+    for col in 0..R {{
+        let mut p = col;
+        for r in col + 1..R {{ if a[r][col].abs() > a[p][col].abs() {{ p = r; }} }}
+        let big = a[p][col].abs();
+        if !(big > scale * F::from(1e-13).unwrap_or_else(F::zero)) || !big.is_finite() {{ return false; }}
+        a.swap(p, col);
+        b.swap(p, col);
+        for r in col + 1..R {{
+            let f = a[r][col] / a[col][col];
+            for j in col..R {{ let v = a[col][j]; a[r][j] = a[r][j] - f * v; }}
+            for j in 0..K {{ let v = b[col][j]; b[r][j] = b[r][j] - f * v; }}
+        }}
+    }}
+    for r in (0..R).rev() {{
+        for j in 0..K {{
+            let mut v = b[r][j];
+            for c in r + 1..R {{ v = v - a[r][c] * b[c][j]; }}
+            b[r][j] = v / a[r][r];
+        }}
+    }}
+    true
+}}
+#[doc = \" The rates of all the speeds from `M`, `F`, `A` and `g`: `C` and `β` from `A_d`, the reduced equations `(Tᵀ M T) u̇_i = Tᵀ (F − M [0; β])` by LDLᵀ, and `u̇_d = C u̇_i + β` (NaN where `A_d` or `Tᵀ M T` is singular).\"]
+fn reduce<F: Float>(m: &[[F; {sn}]; {sn}], f: &[F; {sn}], a: &[[F; {sn}]; NC], g: &[F; NC]) -> [F; {sn}] {{
+    let mut ad = [[F::zero(); NC]; NC];
+    let mut cb = [[F::zero(); NI + 1]; NC];
+    for r in 0..NC {{
+        for (j, &k) in DEPENDENT.iter().enumerate() {{ ad[r][j] = a[r][k]; }}
+        for (j, &k) in INDEPENDENT.iter().enumerate() {{ cb[r][j] = -a[r][k]; }}
+        cb[r][NI] = g[r];
+    }}
+    if !lu_solve(&mut ad, &mut cb) {{ return [F::nan(); {sn}]; }}
+    // T, column j: the independent speed j, and C[.][j] at the dependent ones.
+    let mut t = [[F::zero(); NI]; {sn}];
+    for (j, &k) in INDEPENDENT.iter().enumerate() {{ t[k][j] = F::one(); }}
+    for (r, &k) in DEPENDENT.iter().enumerate() {{ for j in 0..NI {{ t[k][j] = cb[r][j]; }} }}
+    // F − M β̂, then Tᵀ M T and Tᵀ (F − M β̂).
+    let mut fb = *f;
+    for i in 0..{sn} {{ for (r, &k) in DEPENDENT.iter().enumerate() {{ fb[i] = fb[i] - m[i][k] * cb[r][NI]; }} }}
+    let mut mt = [[F::zero(); NI]; {sn}];
+    for i in 0..{sn} {{ for j in 0..NI {{ let mut v = F::zero(); for k in 0..{sn} {{ v = v + m[i][k] * t[k][j]; }} mt[i][j] = v; }} }}
+    let mut mr = [[F::zero(); NI]; NI];
+    let mut fr = [F::zero(); NI];
+    for i in 0..NI {{
+        for j in 0..NI {{ let mut v = F::zero(); for k in 0..{sn} {{ v = v + t[k][i] * mt[k][j]; }} mr[i][j] = v; }}
+        let mut v = F::zero();
+        for k in 0..{sn} {{ v = v + t[k][i] * fb[k]; }}
+        fr[i] = v;
+    }}
+    // LDLᵀ of the reduced matrix, then the substitutions.
+    let mut l = [[F::zero(); NI]; NI];
+    let mut d = [F::zero(); NI];
+    for j in 0..NI {{
+        let mut dj = mr[j][j];
+        for k in 0..j {{ dj = dj - l[j][k] * l[j][k] * d[k]; }}
+        d[j] = dj;
+        l[j][j] = F::one();
+        for i in j + 1..NI {{
+            let mut v = mr[i][j];
+            for k in 0..j {{ v = v - l[i][k] * l[j][k] * d[k]; }}
+            l[i][j] = v / dj;
+        }}
+    }}
+    let mut y = fr;
+    for i in 0..NI {{ for k in 0..i {{ y[i] = y[i] - l[i][k] * y[k]; }} }}
+    for i in 0..NI {{ y[i] = y[i] / d[i]; }}
+    for i in (0..NI).rev() {{ for k in i + 1..NI {{ y[i] = y[i] - l[k][i] * y[k]; }} }}
+    let mut rates = [F::zero(); {sn}];
+    for (j, &k) in INDEPENDENT.iter().enumerate() {{ rates[k] = y[j]; }}
+    for (r, &k) in DEPENDENT.iter().enumerate() {{
+        let mut v = cb[r][NI];
+        for j in 0..NI {{ v = v + cb[r][j] * y[j]; }}
+        rates[k] = v;
+    }}
+    rates
+}}
+"
+    )
+}
