@@ -307,7 +307,7 @@ fn every_model_file_is_covered() {
         WheelRodFriction::NAME,
         WheelRodMotor::NAME,
     ];
-    let constrained = ["chaplygin_sleigh", "rolling_disc", "two_wheeled_robot"];
+    let constrained = ["chaplygin_sleigh", "four_bar", "rolling_disc", "two_wheeled_robot"];
     let mut all: Vec<&str> = covered.iter().chain(&constrained).copied().collect();
     all.sort_unstable();
     assert_eq!(files, all);

@@ -375,9 +375,9 @@ fn a_missing_contact_is_counted() {
 fn json_reactions_parse_back() {
     insta::glob!("../../models", "*.toml", |path| {
         let system = eom_model::load_file(path).unwrap_or_else(|e| panic!("{e}"));
-        if !system.wheels.is_empty() || !system.velocity_constraints.is_empty() {
+        if system.has_constraints() {
             let e = eom_mech::newton(&system).unwrap_err().to_string();
-            assert!(e.contains("does not yet take velocity constraints"), "{e}");
+            assert!(e.contains("does not yet take velocity or configuration constraints"), "{e}");
             return;
         }
         let eq = newton_path(path);

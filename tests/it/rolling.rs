@@ -300,7 +300,7 @@ fn the_robots_redundant_row_is_dropped_and_still_holds() {
 /// reference states (and the robot with torques).
 #[test]
 fn generated_constrained_code_matches_the_tape() {
-    use eom_models::{chaplygin_sleigh, rolling_disc, two_wheeled_robot};
+    use eom_models::{chaplygin_sleigh, four_bar, rolling_disc, two_wheeled_robot};
     let data = reference();
     let check = |name: &str, x: &[f64], u: &[f64], rhs: &[f64], speeds: &[f64], energy: f64| {
         let model = tape(name);
@@ -332,6 +332,16 @@ fn generated_constrained_code_matches_the_tape() {
     let u = [0.4, -0.1];
     let m = two_wheeled_robot::TwoWheeledRobot::default();
     check("two_wheeled_robot", &x, &u, &m.rhs(&x, &u), &m.speeds(&x), m.energy(&x));
+    let mut x = vec![-1.0, 0.3, -0.8, 0.7];
+    let closed = tape("four_bar");
+    closed.complete_configuration(&mut x).unwrap();
+    let xs: [f64; four_bar::NX] = x.clone().try_into().unwrap();
+    let m = four_bar::FourBar::default();
+    check("four_bar", &x, &[0.2], &m.rhs(&xs, &[0.2]), &m.speeds(&xs), m.energy(&xs));
+    let q: [f64; four_bar::N] = x[..3].try_into().unwrap();
+    for (a, (_, b)) in m.configuration(&q).iter().zip(closed.configuration_residuals(&x)) {
+        assert!((a - b).abs() < 1e-14 && a.abs() < 1e-12);
+    }
     // In f32 too: the generated code is generic over the float type.
     let m32 = rolling_disc::RollingDisc::<f32> {
         params: rolling_disc::Params { m: 2.0, r: 0.3, g: 9.81 },
@@ -342,4 +352,110 @@ fn generated_constrained_code_matches_the_tape() {
     for (a, b) in dx.iter().zip(d64) {
         assert!((f64::from(*a) - b).abs() < 1e-4 * (1.0 + b.abs()));
     }
+}
+
+/// The two-wheeled robot against SymPy's `KanesMethod` with dependent speeds, derived
+/// independently in `xtask/sympy_robot.py` (its `--write` checked in the numbers).
+#[test]
+fn the_two_wheeled_robot_matches_sympy() {
+    let path = eom_tests::root().join("tests/data/two_wheeled_robot_sympy.json");
+    let data: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(data["generated_by"], "xtask/sympy_robot.py --write");
+    let mut x = numbers(&data["q"]);
+    x.extend(numbers(&data["u_independent"]));
+    let (u, want) = (numbers(&data["inputs"]), numbers(&data["rates_independent"]));
+    let model = tape("two_wheeled_robot");
+    let mut a = [0.0; 3];
+    assert!(model.accelerations(&x, &u, &mut a));
+    for k in 0..3 {
+        assert!(close(a[k], want[k], 1e-12), "{a:?} against SymPy's {want:?}");
+    }
+}
+
+/// A one-coordinate system in a closure, for the four-bar's closed form.
+struct Ode<F: Fn(&[f64], &mut [f64])>(usize, F);
+
+impl<F: Fn(&[f64], &mut [f64])> Dynamics for Ode<F> {
+    fn n_states(&self) -> usize {
+        self.0
+    }
+    fn n_inputs(&self) -> usize {
+        0
+    }
+    fn rhs(&self, _t: f64, x: &[f64], _u: &[f64], dx: &mut [f64]) {
+        (self.1)(x, dx)
+    }
+}
+
+/// The four-bar as a parallelogram (crank = rocker, coupler = ground): the coupler only
+/// translates, `θ₂ = 0`, `θ₃ = θ₁`, and the crank is a pendulum of inertia
+/// `J = (m₁ + m₃) a²/3 + m₂ a²` under the weight `(m₁/2 + m₃/2 + m₂) g a cos θ₁`. The
+/// constrained motion eom integrates (three coordinates, one independent speed, the loop
+/// closed from a guess) follows that one-coordinate equation, and the loop stays closed.
+#[test]
+fn the_four_bar_follows_its_closed_form_and_its_loop_closes() {
+    let (m1, m2, m3, a, g) = (0.5, 1.0, 0.5, 0.3, 9.81);
+    let model = tape("four_bar");
+    // θ₃ given as a guess on the parallelogram's branch; θ₂ from zero.
+    let mut x0 = vec![-1.0, 0.3, -0.8, 0.0];
+    assert!(model.complete_configuration(&mut x0).is_ok());
+    assert!(x0[1].abs() < 1e-12 && (x0[2] + 1.0).abs() < 1e-12, "closed at {x0:?}");
+    let dopri = || Dopri5::new().with_rtol(1e-11).with_atol(1e-11);
+    let sol = dopri().solve(&model, &ZeroInput, 0.0, 3.0, &x0).unwrap();
+    let j = (m1 + m3) * a * a / 3.0 + m2 * a * a;
+    let weight = (m1 / 2.0 + m3 / 2.0 + m2) * g * a;
+    let pendulum = Ode(2, |x: &[f64], dx: &mut [f64]| {
+        dx[0] = x[1];
+        dx[1] = -weight * x[0].cos() / j;
+    });
+    let times = sol.times().to_vec();
+    let closed =
+        dopri().with_sample_times(times).solve(&pendulum, &ZeroInput, 0.0, 3.0, &[-1.0, 0.0]);
+    let closed = closed.unwrap();
+    for (x, y) in sol.states().zip(closed.states()) {
+        assert!((x[0] - y[0]).abs() < 1e-7 && (x[3] - y[1]).abs() < 1e-6, "{x:?} against {y:?}");
+        for (name, r) in model.configuration_residuals(x) {
+            assert!(r.abs() < 1e-9, "{name} drifts to {r}");
+        }
+    }
+}
+
+/// A general four-bar (no two links alike), unforced: the loop closes from a guess,
+/// stays closed along a run, and the energy is conserved.
+#[test]
+fn a_general_four_bar_keeps_its_loop_and_its_energy() {
+    let text = std::fs::read_to_string(eom_tests::model_path("four_bar")).unwrap();
+    let text = text
+        .replace(
+            "value = 0.6\nunit = \"m\"\ndescription = \"Length of the coupler\"",
+            "value = 0.7\nunit = \"m\"\ndescription = \"Length of the coupler\"",
+        )
+        .replace(
+            "value = 0.3\nunit = \"m\"\ndescription = \"Length of the rocker\"",
+            "value = 0.45\nunit = \"m\"\ndescription = \"Length of the rocker\"",
+        );
+    let eq = eom_model::derive_str(&text, "general.toml", eom_mech::Method::Lagrange).unwrap();
+    let model = TapeModel::new(&eq).unwrap();
+    let mut x0 = vec![1.2, 0.2, 1.5, 3.0];
+    let steps = model.complete_configuration(&mut x0).expect("the loop closes");
+    assert!(steps > 0);
+    let e0 = model.energy(&x0);
+    let sol = Dopri5::new().with_rtol(1e-11).with_atol(1e-11);
+    let sol = sol.solve(&model, &ZeroInput, 0.0, 2.0, &x0).unwrap();
+    for x in sol.states() {
+        assert!((model.energy(x) - e0).abs() < 1e-7 * (1.0 + e0.abs()), "energy");
+        for (name, r) in model.configuration_residuals(x) {
+            assert!(r.abs() < 1e-8, "{name} drifts to {r}");
+        }
+    }
+    // No solution near a guess that cannot close: the links too short to reach.
+    let far = text.replace(
+        "value = 0.6\nunit = \"m\"\ndescription = \"Distance between the ground pivots\"",
+        "value = 3.0\nunit = \"m\"\ndescription = \"Distance between the ground pivots\"",
+    );
+    let eq = eom_model::derive_str(&far, "far.toml", eom_mech::Method::Lagrange).unwrap();
+    let e = TapeModel::new(&eq).unwrap().complete_configuration(&mut [0.5, 0.5, 0.5, 0.0]);
+    let e = e.unwrap_err();
+    assert!(e.residual.abs() > 0.1 && e.solved_for == ["theta_2", "theta_3"], "{e:?}");
 }

@@ -18,6 +18,11 @@
 //! spherical joints) by Kane's method, eom's against `KanesMethod`; the sizes default to
 //! 1, 2, 4, 8, 16.
 //!
+//! `--robot` compares the two-wheeled robot of `models/two_wheeled_robot.toml` (two wheels
+//! rolling on a plane, three velocity constraints, dependent speeds) by Kane's method:
+//! eom's model file → `Equations` → generated module against `xtask/sympy_robot.py`'s
+//! `KanesMethod` with `u_dependent` and `velocity_constraints`, in the same run.
+//!
 //! `--angles both` (the default) runs the chain in absolute angles and in relative joint
 //! angles (`q_i`, the absolute angles as the sums `q_1 + … + q_i`, on both sides) at each
 //! size in turn and prints them side by side; a convention whose SymPy run timed out is
@@ -181,9 +186,69 @@ fn cells(n: usize, ours: &Value, theirs: &Outcome, gave_up: Option<usize>, limit
     Cells { eom: secs(derive), sympy, ratio, eom_ops: ops.to_string(), sympy_ops, op_ratio }
 }
 
+/// `cargo xtask bench-sympy --robot`: eom's load + derive + codegen of the two-wheeled
+/// robot, the fastest of its runs, against SymPy's derivation, the fastest of three
+/// processes, with the ratio.
+fn robot(root: &Path, version: &str) -> Result<()> {
+    let bin = build_bench(root)?;
+    let model = root.join("models/two_wheeled_robot.toml");
+    let out = Command::new(&bin)
+        .args(["file", &model.to_string_lossy(), "--method", "kane", "--budget", "2"])
+        .output()
+        .context("running eom-bench file")?;
+    if !out.status.success() {
+        bail!("eom-bench file: {}", String::from_utf8_lossy(&out.stderr).trim());
+    }
+    let ours: Value = serde_json::from_slice(&out.stdout)?;
+    let stage = |k: &str| num(&ours[k], "wall");
+    let (load, derive, codegen) = (stage("load"), stage("derive"), stage("codegen"));
+    let script = root.join("xtask/sympy_robot.py");
+    let mut best = f64::INFINITY;
+    let mut cse_ops = None;
+    for _ in 0..SYMPY_RUNS {
+        let o = Command::new("python3").arg(&script).output().context("running python3")?;
+        if !o.status.success() {
+            bail!("xtask/sympy_robot.py failed: {}", String::from_utf8_lossy(&o.stderr).trim());
+        }
+        for line in String::from_utf8_lossy(&o.stdout).lines() {
+            let v: Value = serde_json::from_str(line)?;
+            if let Some(d) = v["derive_s"].as_f64() {
+                best = best.min(d);
+            }
+            if let Some(c) = v["cse_ops"].as_u64() {
+                cse_ops = Some(c);
+            }
+        }
+    }
+    println!("{}", machine());
+    println!("SymPy {version}; eom: the fastest of its runs in one process, SymPy: of three\n");
+    println!(
+        "| two-wheeled robot | eom load + derive | eom codegen | eom total | SymPy KanesMethod | ratio (derive) | ratio (total) |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    println!(
+        "| 6 coordinates, 3 velocity constraints | {} | {} | {} | {} | {:.0}× | {:.0}× |",
+        secs(load + derive),
+        secs(codegen),
+        secs(load + derive + codegen),
+        secs(best),
+        best / (load + derive),
+        best / (load + derive + codegen)
+    );
+    println!(
+        "\nrhs operations: eom {} (M, F, A, g; the solves not counted), SymPy cse() of its 6×6 M and F {}",
+        ours["rhs_ops"]["total"],
+        cse_ops.map_or("—".to_string(), |c| c.to_string())
+    );
+    Ok(())
+}
+
 /// `cargo xtask bench-sympy`.
 pub fn run(root: &Path, args: &[String]) -> Result<()> {
     let version = check_sympy()?;
+    if args.iter().any(|a| a == "--robot") {
+        return robot(root, &version);
+    }
     let bench = BenchArgs::parse(args)?;
     let limit = match args.iter().position(|a| a == "--timeout") {
         Some(k) => args.get(k + 1).context("--timeout SECONDS")?.parse::<f64>()?,

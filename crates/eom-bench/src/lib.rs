@@ -237,6 +237,31 @@ pub fn measure_by(
     })
 }
 
+/// A model file loaded, derived by `method` and generated (without Jacobians), each stage
+/// the fastest of its runs within `budget`, as JSON seconds (`load`, `derive`, `codegen`,
+/// each `{"wall", "cpu"}`) with the generated `rhs`'s operations.
+pub fn measure_file(
+    path: &str,
+    method: eom_mech::Method,
+    budget: Duration,
+) -> Result<serde_json::Value> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {path}"))?;
+    let (load, sys) = time(budget, DERIVE_RUNS, || {
+        eom_model::load_str(&text, path).map_err(|e| anyhow::anyhow!("{e}"))
+    })?;
+    let (derive, eq) = time(budget, DERIVE_RUNS, || derive_by(&sys, method))?;
+    let (codegen, (_, stats), _) = generate_timed(&eq, budget, false)?;
+    let t = |t: Timing| serde_json::json!({ "wall": t.wall, "cpu": t.cpu });
+    Ok(serde_json::json!({
+        "model": sys.name,
+        "method": method.name(),
+        "load": t(load),
+        "derive": t(derive),
+        "codegen": t(codegen),
+        "rhs_ops": ops_json(&stats.rhs_ops),
+    }))
+}
+
 /// `system` derived by `method`.
 pub fn derive_by(system: &eom_mech::System, method: eom_mech::Method) -> Result<Equations> {
     Ok(match method {

@@ -6,7 +6,11 @@
 //! eom-bench model LINKS [cart|wheel] [--angles absolute|relative]   # the model file
 //! eom-bench one|model LINKS --spatial [--joint two-axis|spherical] [--method kane|lagrange]
 //! eom-bench step RTOL                                                # seconds per solve
+//! eom-bench file PATH [--method kane|lagrange] [--budget SECONDS]      # a model file
 //! ```
+//!
+//! `file` times a model file (loading, deriving, generating without Jacobians) and prints
+//! one JSON line: what `cargo xtask bench-sympy --robot` puts next to SymPy's.
 //!
 //! `one` prints one JSON line. `--angles` says how the chain's links are measured: each
 //! from the upward vertical (`absolute`, the default) or from the link below it
@@ -42,6 +46,17 @@ fn run() -> Result<()> {
     if args.first().map(String::as_str) == Some("step") {
         let rtol: f64 = args.get(1).context("usage: eom-bench step RTOL")?.parse()?;
         println!("{:e}", eom_bench::step_response_seconds(rtol)?);
+        return Ok(());
+    }
+    if args.first().map(String::as_str) == Some("file") {
+        let path = args.get(1).context("usage: eom-bench file PATH [--method kane|lagrange]")?;
+        let kane = !args.windows(2).any(|w| w[0] == "--method" && w[1] == "lagrange");
+        let budget = match args.iter().position(|a| a == "--budget") {
+            Some(k) => args.get(k + 1).context("--budget SECONDS")?.parse::<f64>()?,
+            None => 1.0,
+        };
+        let method = if kane { eom_mech::Method::Kane } else { eom_mech::Method::Lagrange };
+        println!("{}", eom_bench::measure_file(path, method, Duration::from_secs_f64(budget))?);
         return Ok(());
     }
     let links: usize = args

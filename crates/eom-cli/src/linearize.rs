@@ -132,9 +132,9 @@ pub fn prepare(path: &Path, args: &PointArgs) -> Result<Prepared, Failure> {
     let mut eq = crate::derive_model(path, eom_mech::Method::Lagrange)?;
     if eq.constraints.is_some() {
         return Err(Failure::Model(format!(
-            "{}: linearization does not yet take velocity constraints (wheels, knife edges): \
-             the equations would be linearized without them; `eom simulate` integrates the \
-             constrained motion",
+            "{}: linearization does not yet take velocity or configuration constraints \
+             (wheels, knife edges, closed loops): the equations would be linearized without \
+             them; `eom simulate` integrates the constrained motion",
             path.display()
         )));
     }

@@ -161,6 +161,28 @@ pub fn simulate_model(path: &Path, s: &Settings) -> Result<Run, Failure> {
             .ok_or_else(|| unknown("--initial", "coordinate or velocity", &name, &state_names))?;
         x0[k] = value;
     }
+    // A closed loop: the dependent coordinates solved from the configuration constraints,
+    // from the values given (a guess, picking the branch) and the others as given.
+    model.complete_configuration(&mut x0).map_err(|e| {
+        Failure::Usage(format!(
+            "{}: the initial state does not close the configuration constraint `{}` \
+             (residual {:.3e} where Newton's method for {} stopped): no solution is near the \
+             values given; give other initial values of the coordinates (--initial), the \
+             dependent ones as a guess",
+            path.display(),
+            e.constraint,
+            e.residual,
+            e.solved_for.join(", ")
+        ))
+    })?;
+    if !model.constraints_solvable(&x0) {
+        return Err(Failure::Usage(format!(
+            "{}: the constraints cannot be solved for the dependent speeds at the initial \
+             state x = {x0:?} (their columns of A are dependent there: a configuration where \
+             the mechanism locks or a wheel lies flat); start elsewhere",
+            path.display()
+        )));
+    }
     if !(s.t_end > 0.0 && s.t_end.is_finite()) {
         return Err(Failure::Usage(format!(
             "--t-end {}: must be a positive number of seconds",
@@ -310,7 +332,28 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
         let title = format!("{} ({})", main.name, main.inputs.describe());
         crate::plot::time_histories(plot, &title, &runs)?;
     }
-    crate::output::write_output(args.output.as_deref(), &text)
+    crate::output::write_output(args.output.as_deref(), &text)?;
+    if let Some((name, drift)) = configuration_drift(&main) {
+        crate::output::eprint(&format!(
+            "note: the configuration constraints hold to {drift:.1e} along the run (the \
+             largest residual, of `{name}`, at any sample)\n"
+        ));
+    }
+    Ok(())
+}
+
+/// The largest residual of the configuration constraints at the samples of a run, and
+/// whose (`None` without them).
+fn configuration_drift(run: &Run) -> Option<(String, f64)> {
+    let mut worst: Option<(String, f64)> = None;
+    for x in run.solution.states() {
+        for (name, r) in run.model.configuration_residuals(x) {
+            if worst.as_ref().is_none_or(|w| r.abs() > w.1) {
+                worst = Some((name, r.abs()));
+            }
+        }
+    }
+    worst
 }
 
 /// `-o E=K+Pi` names a file, though it reads as a column: a usage error that says which
@@ -335,6 +378,13 @@ fn why(model: &TapeModel, inputs: &crate::signal::Inputs, e: eom_sim::SimError) 
     let eom_sim::SimError::NonFinite { t, state } = &e else { return e.to_string() };
     if state.len() != eom_sim::Dynamics::n_states(model) || !state.iter().all(|v| v.is_finite()) {
         return e.to_string();
+    }
+    if !model.constraints_solvable(state) {
+        return format!(
+            "the constraints cannot be solved for the dependent speeds at t = {t:?}: x = \
+             {state:?} (their columns of A are dependent there: a configuration where the \
+             mechanism locks or a wheel lies flat)"
+        );
     }
     let mut u = vec![0.0; eom_sim::Dynamics::n_inputs(model)];
     eom_sim::Input::value(inputs, *t, state, &mut u);

@@ -93,6 +93,39 @@ impl Module<'_> {
         let _ = writeln!(out, "\n{}\n}}", array(&codes));
     }
 
+    /// `configuration`: the residuals `f(q)` of the configuration constraints, where the
+    /// model has them (a closed loop's drift along a run).
+    pub(crate) fn configuration_function(&mut self) {
+        let c = self.constraints_of().clone();
+        if c.configuration.is_empty() {
+            return;
+        }
+        let mut d = String::from(
+            "The residuals `f(q)` of the configuration constraints, zero where the loop closes:\n\n```text\n",
+        );
+        for (n, f) in &c.configuration {
+            let _ = writeln!(d, "{n}: {} = 0", crate::module::doc_text(&self.ex, *f));
+        }
+        d.push_str("```");
+        doc(&mut self.out, &d);
+        let roots: Vec<Id> = c.configuration.iter().map(|f| f.1).collect();
+        let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
+        let codes = em.emit(&roots);
+        let out = &mut self.out;
+        let _ = writeln!(out, "pub fn configuration(&self, q: &[F; N]) -> [F; {}] {{", roots.len());
+        out.push_str(&bindings(
+            self.eq,
+            &self.leaves,
+            &used(&self.ex, &roots),
+            "q",
+            None,
+            None,
+            false,
+        ));
+        out.push_str(&em.lines.join("\n"));
+        let _ = writeln!(out, "\n{}\n}}", array(&codes));
+    }
+
     /// `speeds`: all the speeds at the state, the dependent ones solved.
     pub(crate) fn dependent_speeds(&mut self) {
         let sn = self.lay.size;

@@ -169,6 +169,7 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats, Vec<usiz
     m.cut();
     if constrained {
         m.constraint_functions();
+        m.configuration_function();
         m.cut();
         m.dependent_speeds();
         m.constrained_accelerations();

@@ -36,6 +36,19 @@ pub struct VelocityConstraint {
     pub velocity: Id,
 }
 
+/// A configuration constraint `value = 0`, a function of the coordinates (a closed loop):
+/// its rate along the motion is a velocity constraint, and the coordinates it determines
+/// are solved from it where a state starts.
+#[derive(Clone, Debug)]
+pub struct ConfigurationConstraint {
+    /// Its name.
+    pub name: String,
+    /// What it means (may be empty).
+    pub description: String,
+    /// The expression that is zero, of the coordinates and parameters.
+    pub value: Id,
+}
+
 /// A disc that rolls without slip on the ground plane `z = 0`: the body's centre of mass
 /// is the disc's centre, `axle` the axis of the body's frame it turns about, `radius` its
 /// radius. eom finds the contact point and writes the rolling constraints.
@@ -56,8 +69,10 @@ pub struct Wheel {
 /// Where a constraint row comes from.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum RowOrigin {
-    /// A constraint the model writes.
+    /// A velocity constraint the model writes.
     Declared,
+    /// The rate of a configuration constraint the model writes.
+    Configuration,
     /// The wheel's contact point does not slide along its rolling direction (`axis` 0,
     /// `a × z`) or sideways (1, the axle's horizontal part).
     Wheel {
@@ -112,13 +127,18 @@ pub struct Constraints {
     pub acceleration: Vec<Id>,
     /// The wheels' contacts.
     pub wheels: Vec<WheelContact>,
+    /// The configuration constraints `f(q) = 0` whose rates are rows kept, (name, `f`).
+    pub configuration: Vec<(String, Id)>,
+    /// The coordinates the configuration constraints are solved for where a state starts,
+    /// as indices into the coordinates, one per configuration constraint.
+    pub dependent_coordinates: Vec<usize>,
 }
 
 impl ConstraintRow {
     /// The name of the wheel or declared constraint the row comes from.
     pub fn origin_name(&self) -> String {
         match &self.origin {
-            RowOrigin::Declared => self.name.clone(),
+            RowOrigin::Declared | RowOrigin::Configuration => self.name.clone(),
             RowOrigin::Wheel { wheel, .. } => wheel.clone(),
         }
     }
@@ -161,7 +181,7 @@ pub(crate) fn constraints(
     change: Option<&InSpeeds>,
     form: Form,
 ) -> Result<Option<Constraints>, MechError> {
-    if system.wheels.is_empty() && system.velocity_constraints.is_empty() {
+    if !system.has_constraints() {
         return Ok(None);
     }
     let mut rows = Vec::new();
@@ -183,6 +203,14 @@ pub(crate) fn constraints(
             name: c.name.clone(),
             origin: RowOrigin::Declared,
             expression: c.velocity,
+        });
+    }
+    for c in &system.configuration_constraints {
+        let rate = ex.dt(c.value);
+        rows.push(ConstraintRow {
+            name: c.name.clone(),
+            origin: RowOrigin::Configuration,
+            expression: rate,
         });
     }
     for r in &mut rows {
@@ -269,7 +297,82 @@ pub(crate) fn constraints(
             form.of(ex, g)
         })
         .collect();
-    Ok(Some(Constraints { rows, redundant, dependent, chosen, matrix, rhs, acceleration, wheels }))
+    let configuration: Vec<(String, Id)> = system
+        .configuration_constraints
+        .iter()
+        .filter(|c| rows.iter().any(|r| r.origin == RowOrigin::Configuration && r.name == c.name))
+        .map(|c| (c.name.clone(), form.of(ex, c.value)))
+        .collect();
+    let dependent_coordinates =
+        dependent_coordinates(ex, state, &dependent, &configuration, &numeric)?;
+    Ok(Some(Constraints {
+        rows,
+        redundant,
+        dependent,
+        chosen,
+        matrix,
+        rhs,
+        acceleration,
+        wheels,
+        configuration,
+        dependent_coordinates,
+    }))
+}
+
+/// The coordinates a state's configuration constraints are solved for: with the
+/// coordinates' rates as speeds, first those whose rates are dependent, then the others in
+/// model order, each taken where its column of `∂f/∂q` is independent of those before.
+fn dependent_coordinates(
+    ex: &mut Exprs,
+    state: &State,
+    dependent: &[usize],
+    configuration: &[(String, Id)],
+    numeric: &Numeric,
+) -> Result<Vec<usize>, MechError> {
+    if configuration.is_empty() {
+        return Ok(Vec::new());
+    }
+    let n = state.coordinates.len();
+    let jacobian: Vec<Vec<Id>> = configuration
+        .iter()
+        .map(|(_, f)| state.coordinates.iter().map(|&q| ex.diff(*f, q)).collect())
+        .collect();
+    let values = numeric.matrix(ex, &jacobian)?;
+    let mut order: Vec<usize> = Vec::new();
+    if state.identity_kinematics(ex) {
+        order.extend(dependent.iter().copied().filter(|&k| k < n));
+    }
+    let rest: Vec<usize> = (0..n).filter(|k| !order.contains(k)).collect();
+    order.extend(rest);
+    let mut chosen = Vec::new();
+    let mut columns: Vec<Vec<f64>> = Vec::new();
+    for k in order {
+        if chosen.len() == configuration.len() {
+            break;
+        }
+        columns.push(values.iter().map(|r| r[k]).collect());
+        if independent_rows(&columns).0.len() == columns.len() {
+            chosen.push(k);
+        } else {
+            columns.pop();
+        }
+    }
+    if chosen.len() < configuration.len() {
+        let names: Vec<&str> = configuration.iter().map(|c| c.0.as_str()).collect();
+        return Err(MechError::Constraint {
+            of: None,
+            what: format!(
+                "the configuration constraints {} do not determine {} of the coordinates",
+                names.join(", "),
+                configuration.len()
+            ),
+            hint: "each configuration constraint must depend on a coordinate the others do not \
+                   determine"
+                .into(),
+        });
+    }
+    chosen.sort_unstable();
+    Ok(chosen)
 }
 
 /// A wheel's contact and its two rows. With the axle `a` in ground components, the

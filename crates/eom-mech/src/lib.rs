@@ -76,8 +76,8 @@ mod virtual_work;
 
 pub use compare::{Agreement, compare};
 pub use constraint::{
-    ConstraintRow, Constraints, RowOrigin, VelocityConstraint, Wheel, WheelContact,
-    check_velocity_constraints,
+    ConfigurationConstraint, ConstraintRow, Constraints, RowOrigin, VelocityConstraint, Wheel,
+    WheelContact, check_velocity_constraints,
 };
 pub use equations::{
     BodyTerms, BodyTorque, Derivation, Equations, Form, LagrangeTerms, LoadClass, LoadTerms,

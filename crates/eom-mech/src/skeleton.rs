@@ -195,8 +195,7 @@ impl Skeleton {
             }
             in_speeds = Some(change);
         }
-        let constraints = if self.sys.wheels.is_empty() && self.sys.velocity_constraints.is_empty()
-        {
+        let constraints = if !self.sys.has_constraints() {
             None
         } else {
             let system = self.sys.clone();

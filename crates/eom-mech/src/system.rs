@@ -201,6 +201,8 @@ pub struct System {
     pub wheels: Vec<crate::Wheel>,
     /// Velocity constraints the model writes, linear in the speeds.
     pub velocity_constraints: Vec<crate::VelocityConstraint>,
+    /// Configuration constraints `f(q) = 0` (closed loops).
+    pub configuration_constraints: Vec<crate::ConfigurationConstraint>,
     /// The dependent speeds the model declares (empty: eom chooses them).
     pub dependent_speeds: Vec<Symbol>,
     /// How the model is drawn, where it says so (a model file's `[[shapes]]`): no method
@@ -237,6 +239,7 @@ impl System {
             contacts: Vec::new(),
             wheels: Vec::new(),
             velocity_constraints: Vec::new(),
+            configuration_constraints: Vec::new(),
             dependent_speeds: Vec::new(),
             shapes: Vec::new(),
             source: None,
@@ -363,6 +366,13 @@ impl System {
     pub fn set_gravity_3(&mut self, gravity: crate::Vec3) {
         self.gravity = gravity;
         self.planar = false;
+    }
+
+    /// Whether the model has wheels, velocity or configuration constraints.
+    pub fn has_constraints(&self) -> bool {
+        !self.wheels.is_empty()
+            || !self.velocity_constraints.is_empty()
+            || !self.configuration_constraints.is_empty()
     }
 
     /// Whether the model is spatial (not [`System::planar`]).

@@ -173,12 +173,14 @@ pub(crate) struct RawWheel {
     pub description: Option<Text>,
 }
 
-/// A velocity constraint, `velocity = 0`.
+/// A velocity constraint, `velocity = 0`, or a configuration constraint,
+/// `configuration = 0`.
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawConstraint {
     pub name: Text,
-    pub velocity: Text,
+    pub velocity: Option<Text>,
+    pub configuration: Option<Text>,
     pub description: Option<Text>,
 }
 

@@ -23,6 +23,7 @@ include!("cart_pole.rs");
 include!("cart_pole_shapes.rs");
 include!("chaplygin_sleigh.rs");
 include!("double_pendulum.rs");
+include!("four_bar.rs");
 include!("heavy_top.rs");
 include!("heavy_top_body_rates.rs");
 include!("rolling_disc.rs");

@@ -27,7 +27,22 @@ pub(crate) fn text(eq: &Equations) -> String {
     let Some(c) = &eq.constraints else { return String::new() };
     let ex = &eq.system.exprs;
     let names = speed_names(eq);
-    let mut out = String::from(
+    let mut out = String::new();
+    if !c.configuration.is_empty() {
+        out.push_str(
+            "# configuration constraints f(q) = 0; their rates are velocity constraints below\n",
+        );
+        for (n, f) in &c.configuration {
+            out.push_str(&format!("configuration[{n}]: {} = 0\n", ex.to_text(*f)));
+        }
+        let coords: Vec<&str> = c
+            .dependent_coordinates
+            .iter()
+            .map(|&k| eq.system.coordinates[k].name.as_str())
+            .collect();
+        out.push_str(&format!("dependent_coordinates = [{}]\n", coords.join(", ")));
+    }
+    out.push_str(
         "# velocity constraints A(q) u = b(q); M and F above are over all the speeds, free\n",
     );
     for r in &c.rows {
@@ -67,7 +82,11 @@ pub(crate) fn section(d: &mut Document, eq: &Equations) {
     let Some(c) = &eq.constraints else { return };
     let ex = &eq.system.exprs;
     let names = speed_names(eq);
-    d.heading("Velocity constraints");
+    d.heading(if c.configuration.is_empty() {
+        "Velocity constraints"
+    } else {
+        "Configuration and velocity constraints"
+    });
     for w in &c.wheels {
         let wheel = eq.system.wheels.iter().find(|x| x.name == w.name).expect("a wheel");
         let general = ex.to_text(w.scale).contains("sqrt");
@@ -90,6 +109,23 @@ pub(crate) fn section(d: &mut Document, eq: &Equations) {
             format!("s &= {}", tex(ex, w.scale)),
             format!("P - c = r\\, n &= {}", vector(ex, &w.to_contact)),
         ]);
+    }
+    if !c.configuration.is_empty() {
+        let coords: Vec<String> = c
+            .dependent_coordinates
+            .iter()
+            .map(|&k| format!("${}$", ex.symbol_latex(eq.system.coordinates[k].symbol)))
+            .collect();
+        d.para(format!(
+            "The configuration constraints $f(q) = 0$ (a closed loop): their rates along the motion, $\\dot f = \\sum_j \\partial f / \\partial q_j\\, \\dot q_j = 0$, are velocity constraints below, rows of the same names. Where a motion starts, they are solved for {} by Newton's method from the values given, and along a run their residual is the drift reported:",
+            coords.join(", ")
+        ));
+        d.math(
+            c.configuration
+                .iter()
+                .map(|(n, f)| format!("\\text{{{}}}: 0 &= {}", latex_name(n), tex(ex, *f)))
+                .collect(),
+        );
     }
     d.para("The constraints, each row $= 0$:".to_string());
     d.math(
@@ -149,6 +185,7 @@ pub(crate) fn json(eq: &Equations) -> Option<Value> {
     let row = |r: &eom_mech::ConstraintRow| {
         let origin = match &r.origin {
             RowOrigin::Declared => json!({ "declared": true }),
+            RowOrigin::Configuration => json!({ "configuration": true }),
             RowOrigin::Wheel { wheel, axis } => {
                 let axis = ["rolling", "sideways"][*axis];
                 json!({ "wheel": wheel, "axis": axis })
@@ -166,5 +203,7 @@ pub(crate) fn json(eq: &Equations) -> Option<Value> {
         "matrix": c.matrix.iter().map(|r| r.iter().map(s).collect::<Vec<_>>()).collect::<Vec<_>>(),
         "rhs": c.rhs.iter().map(s).collect::<Vec<_>>(),
         "acceleration": c.acceleration.iter().map(s).collect::<Vec<_>>(),
+        "configuration": c.configuration.iter().map(|(n, f)| json!({ "name": n, "expression": ex.to_text(*f) })).collect::<Vec<_>>(),
+        "dependent_coordinates": c.dependent_coordinates.iter().map(|&k| eq.system.coordinates[k].name.clone()).collect::<Vec<_>>(),
     }))
 }

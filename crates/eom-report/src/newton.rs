@@ -119,9 +119,10 @@ pub(crate) fn newton_document(eq: &Equations) -> Document {
         )
     };
     d.para(format!(
-        "Derivation by Newton–Euler (free bodies): every body is cut free and its joints and contacts are replaced by their {what} {}, unknowns of the free-body equations {balance} about the centre of mass; eliminating the reactions leaves the equations of motion. The generalized coordinates are {}; the state is $[q, \\dot q]$.",
+        "Derivation by Newton–Euler (free bodies): every body is cut free and its joints and contacts are replaced by their {what} {}, unknowns of the free-body equations {balance} about the centre of mass; eliminating the reactions leaves the equations of motion. The generalized coordinates are {}; the state is {}.",
         list(&unknowns),
-        list(&q)
+        list(&q),
+        crate::steps::state_text(eq)
     ));
     d.blocks.extend(preamble(eq));
     newton_blocks(&mut d, eq);

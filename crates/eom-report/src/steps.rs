@@ -117,6 +117,17 @@ pub(crate) fn lagrange_document(eq: &Equations) -> Document {
     d
 }
 
+/// What the state of `eq` is, as the opening paragraph of a report says it.
+pub(crate) fn state_text(eq: &Equations) -> &'static str {
+    if eq.constraints.is_some() {
+        "$[q, u_i]$, the coordinates and the independent speeds (see the velocity constraints)"
+    } else if eq.system.speeds.is_empty() {
+        "$[q, \\dot q]$"
+    } else {
+        "$[q, w]$, the coordinates and the declared speeds"
+    }
+}
+
 /// The title, and what every derivation starts from: parameters, coordinates and inputs,
 /// definitions, loads, positions and velocities; `how` names the method.
 pub(crate) fn head(eq: &Equations, how: &str) -> Document {
@@ -125,13 +136,7 @@ pub(crate) fn head(eq: &Equations, how: &str) -> Document {
     let q: Vec<String> = sys.coordinates.iter().map(|c| ex.symbol_latex(c.symbol)).collect();
     let mut d = Document { title: format!("{} (`{}`)", sys.title, sys.name), blocks: Vec::new() };
 
-    let state = if eq.constraints.is_some() {
-        "$[q, u_i]$, the coordinates and the independent speeds (see the velocity constraints)"
-    } else if sys.speeds.is_empty() {
-        "$[q, \\dot q]$"
-    } else {
-        "$[q, w]$, the coordinates and the declared speeds"
-    };
+    let state = state_text(eq);
     d.para(format!(
         "{how}. The generalized coordinates are {}; the state is {state}.",
         list(&q.iter().map(|s| format!("${s}$")).collect::<Vec<_>>())

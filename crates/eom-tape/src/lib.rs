@@ -77,6 +77,9 @@ pub struct TapeModel {
     parameter_names: Vec<String>,
     /// With velocity constraints: the split of the speeds, and the tape of `A` and `b`.
     constrained: Option<(Reduction, Tape)>,
+    /// With configuration constraints: the tape of `f(q)` and `∂f/∂q_d` (row-major), the
+    /// constraints' names and the dependent coordinates.
+    configuration: Option<Configuration>,
     /// Tape inputs: coordinates, all speeds, inputs, parameters.
     args: RefCell<Vec<f64>>,
     scratch: RefCell<Vec<f64>>,
@@ -97,6 +100,7 @@ impl Clone for TapeModel {
             nu: self.nu,
             kinematic: self.kinematic,
             constrained: self.constrained.clone(),
+            configuration: self.configuration.clone(),
             names: self.names.clone(),
             input_names: self.input_names.clone(),
             parameter_names: self.parameter_names.clone(),
@@ -138,6 +142,23 @@ impl TapeModel {
                 Some((Reduction::new(c, ns), tape))
             }
         };
+        let configuration = match &eq.constraints {
+            Some(c) if !c.configuration.is_empty() => {
+                let mut ex = sys.exprs.clone();
+                let mut out: Vec<Id> = c.configuration.iter().map(|f| f.1).collect();
+                for &(_, f) in &c.configuration {
+                    for &k in &c.dependent_coordinates {
+                        out.push(ex.diff(f, state.coordinates[k]));
+                    }
+                }
+                Some(Configuration {
+                    tape: Tape::compile(&ex, &inputs, &out)?,
+                    names: c.configuration.iter().map(|f| f.0.clone()).collect(),
+                    dependent: c.dependent_coordinates.clone(),
+                })
+            }
+            _ => None,
+        };
         let tape = Tape::compile(&sys.exprs, &inputs, &outputs)?;
         let mut args = vec![0.0; state.len() + nu];
         args.extend(sys.parameters.iter().map(|p| p.value));
@@ -163,6 +184,7 @@ impl TapeModel {
             nu,
             kinematic,
             constrained,
+            configuration,
             names,
             input_names: sys.inputs.iter().map(|u| u.name.clone()).collect(),
             parameter_names: sys.parameters.iter().map(|p| p.quantity.name.clone()).collect(),
@@ -329,12 +351,83 @@ impl TapeModel {
         Some(Singular { speed: self.names[self.n + speed].clone(), finite })
     }
 
+    /// The residuals `f(q)` of the configuration constraints at the state `x`, by name
+    /// (none without them).
+    pub fn configuration_residuals(&self, x: &[f64]) -> Vec<(String, f64)> {
+        let Some(c) = &self.configuration else { return Vec::new() };
+        let out = self.configuration_at(c, x);
+        c.names.iter().cloned().zip(out).collect()
+    }
+
+    /// `f(q)` and `∂f/∂q_d` at `x`.
+    fn configuration_at(&self, c: &Configuration, x: &[f64]) -> Vec<f64> {
+        let mut args = self.args.borrow().clone();
+        args[..self.n].copy_from_slice(&x[..self.n]);
+        c.tape.eval_alloc(&args)
+    }
+
+    /// Solves the configuration constraints for the dependent coordinates of `x` by
+    /// Newton's method from the values `x` holds, the other coordinates as given; the
+    /// number of iterations, or where no solution is near (the residual does not fall
+    /// below `1e-12` relative within 50 steps of at most one radian or unit each).
+    pub fn complete_configuration(&self, x: &mut [f64]) -> Result<usize, NotClosed> {
+        let Some(c) = &self.configuration else { return Ok(0) };
+        let m = c.names.len();
+        let scale = 1.0 + x[..self.n].iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+        for iteration in 0..50 {
+            let out = self.configuration_at(c, x);
+            let (f, jac) = out.split_at(m);
+            let worst = f.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+            if worst <= 1e-12 * scale {
+                return Ok(iteration);
+            }
+            let mut a = jac.to_vec();
+            let mut b: Vec<f64> = f.iter().map(|v| -v).collect();
+            if !constrained::lu_solve(&mut a, &mut b, m, 1) {
+                break;
+            }
+            for (j, &k) in c.dependent.iter().enumerate() {
+                x[k] += b[j].clamp(-1.0, 1.0);
+            }
+        }
+        let out = self.configuration_at(c, x);
+        let (k, residual) = out[..m]
+            .iter()
+            .enumerate()
+            .fold((0, 0.0_f64), |best, (k, v)| if v.abs() > best.1.abs() { (k, *v) } else { best });
+        Err(NotClosed {
+            constraint: c.names[k].clone(),
+            residual,
+            solved_for: c.dependent.iter().map(|&k| self.names[k].clone()).collect(),
+        })
+    }
+
     /// Whether the dependent speeds can be solved at the state `x` (always, without
     /// constraints).
     pub fn constraints_solvable(&self, x: &[f64]) -> bool {
         let u = vec![0.0; self.nu];
         self.evaluate(x, &u)
     }
+}
+
+/// The configuration constraints on the tape.
+#[derive(Clone, Debug)]
+struct Configuration {
+    tape: Tape,
+    names: Vec<String>,
+    dependent: Vec<usize>,
+}
+
+/// Why a starting configuration cannot be completed: see
+/// [`TapeModel::complete_configuration`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct NotClosed {
+    /// The constraint with the largest residual where Newton's method stopped.
+    pub constraint: String,
+    /// That residual.
+    pub residual: f64,
+    /// The dependent coordinates, by name.
+    pub solved_for: Vec<String>,
 }
 
 /// Why `M` is singular at a state: see [`TapeModel::singular_mass_matrix`].

@@ -40,12 +40,12 @@ use crate::{Equations, MechError, System};
 /// with its body (`on`), and springs and dampers only as torques between two planar
 /// bodies' angles; a generalized force has no free-body form.
 pub fn newton(system: &System) -> Result<Equations, MechError> {
-    if !system.wheels.is_empty() || !system.velocity_constraints.is_empty() {
+    if system.has_constraints() {
         return Err(MechError::Constraint {
             of: None,
-            what: "Newton–Euler does not yet take velocity constraints (wheels rolling on a \
-                   plane, knife edges): their contact forces would be unknowns of the free \
-                   bodies"
+            what: "Newton–Euler does not yet take velocity or configuration constraints \
+                   (wheels rolling on a plane, knife edges, closed loops): their constraint \
+                   forces would be unknowns of the free bodies"
                 .into(),
             hint: "derive by Lagrange's equations or Kane's method; `eom simulate` gives the \
                    motion"

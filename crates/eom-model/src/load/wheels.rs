@@ -1,6 +1,7 @@
 //! Velocity constraints: `[[wheels]]` that roll without slip on the ground plane,
-//! `[[constraints]]` the model writes (`velocity = 0`, linear in the speeds), and the
-//! `dependent` speeds the model may choose.
+//! `[[constraints]]` the model writes (`velocity = 0`, linear in the speeds, or
+//! `configuration = 0`, of the coordinates), and the `dependent` speeds the model may
+//! choose.
 
 use eom_mech::{Axis3, VelocityConstraint, Wheel};
 use eom_sym::{Symbol, SymbolKind};
@@ -120,9 +121,30 @@ impl Loader<'_> {
     }
 
     fn velocity_constraint(&mut self, c: &Spanned<RawConstraint>) {
-        let c = c.get_ref();
+        let (span, c) = (c.span(), c.get_ref());
+        let velocity = match (&c.velocity, &c.configuration) {
+            (Some(v), None) => v,
+            (None, Some(f)) => return self.configuration_constraint(c, f),
+            (Some(_), Some(f)) => {
+                self.diags.push(
+                    Diagnostic::new("a constraint is either `velocity` or `configuration`", f.span())
+                        .help("write a velocity constraint and a configuration constraint as two [[constraints]] entries"),
+                );
+                return;
+            }
+            (None, None) => {
+                if !self.misspelt_in("velocity", &span) && !self.misspelt_in("configuration", &span)
+                {
+                    self.diags.push(
+                        Diagnostic::new(format!("constraint `{}` has no `velocity` or `configuration`", c.name.get_ref()), span)
+                            .help("add `velocity = \"...\"` (linear in the speeds) or `configuration = \"...\"` (of the coordinates), the expression that is zero"),
+                    );
+                }
+                return;
+            }
+        };
         let name = self.constraint_name(&c.name, "constraint");
-        let Some(e) = self.expr(&c.velocity) else { return };
+        let Some(e) = self.expr(velocity) else { return };
         let speeds = self.speed_symbols();
         let ex = &self.sys.exprs;
         let mut problem = None;
@@ -139,7 +161,7 @@ impl Loader<'_> {
         }
         if let Some(p) = problem {
             self.diags.push(
-                Diagnostic::new(format!("a velocity constraint depends on {p}"), c.velocity.span())
+                Diagnostic::new(format!("a velocity constraint depends on {p}"), velocity.span())
                     .help("a velocity constraint is A(q) u = b(q): the speeds, each times an expression of the coordinates"),
             );
             return;
@@ -147,7 +169,7 @@ impl Loader<'_> {
         let all_speeds: Vec<Symbol> = self.all_rates().into_iter().chain(speeds.clone()).collect();
         if !all_speeds.iter().any(|&u| self.sys.exprs.contains(e, u)) {
             self.diags.push(
-                Diagnostic::new("this velocity constraint holds no speed", c.velocity.span()).help(
+                Diagnostic::new("this velocity constraint holds no speed", velocity.span()).help(
                     "write it in the speeds (or the coordinates' rates, `dot(x)`); a \
                          constraint on the coordinates alone is a definition that removes one",
                 ),
@@ -168,7 +190,7 @@ impl Loader<'_> {
             self.diags.push(
                 Diagnostic::new(
                     format!("this velocity constraint is not linear in `{}`", shown_speed(&self.sys.exprs, u, &n)),
-                    c.velocity.span(),
+                    velocity.span(),
                 )
                 .help("a velocity constraint is A(q) u = b(q): each speed times an expression of the coordinates"),
             );
@@ -187,7 +209,7 @@ impl Loader<'_> {
     /// problem is a diagnostic at the wheel or constraint it concerns, else at `dependent`
     /// or the first of them.
     pub(super) fn check_velocity_constraints(&mut self, raw: &RawModel) {
-        if !self.diags.is_empty() || (raw.wheels.is_empty() && raw.constraints.is_empty()) {
+        if !self.diags.is_empty() || !self.sys.has_constraints() {
             return;
         }
         let Err(e) = eom_mech::check_velocity_constraints(&self.sys) else { return };
@@ -212,6 +234,48 @@ impl Loader<'_> {
             d = d.help(help);
         }
         self.diags.push(d);
+    }
+
+    /// A configuration constraint `f(q) = 0`: an expression of the coordinates and
+    /// parameters that depends on some coordinate, its units consistent.
+    fn configuration_constraint(&mut self, c: &RawConstraint, t: &Text) {
+        let name = self.constraint_name(&c.name, "constraint");
+        let Some(e) = self.expr(t) else { return };
+        let ex = &self.sys.exprs;
+        let found = ex.free_symbols(e).into_iter().find_map(|s| match ex.symbol_kind(s) {
+            SymbolKind::Derivative { of, order } => Some(format!(
+                "the {} `{}({})`",
+                if order == 1 { "velocity" } else { "acceleration" },
+                if order == 1 { "dot" } else { "ddot" },
+                ex.symbol_name(of)
+            )),
+            SymbolKind::Speed => Some(format!("the speed `{}`", ex.symbol_name(s))),
+            SymbolKind::Input => Some(format!("the input `{}`", ex.symbol_name(s))),
+            _ => None,
+        });
+        if let Some(found) = found {
+            self.diags.push(
+                Diagnostic::new(format!("a configuration constraint depends on {found}"), t.span())
+                    .help("a configuration constraint f(q) = 0 is of the coordinates and parameters; a constraint on the speeds is `velocity = \"...\"`"),
+            );
+            return;
+        }
+        let ex = &self.sys.exprs;
+        let moves = self.sys.coordinates.iter().any(|q| ex.contains(e, q.symbol));
+        if !moves {
+            self.diags.push(
+                Diagnostic::new("this configuration constraint holds no coordinate", t.span())
+                    .help("a configuration constraint f(q) = 0 relates the coordinates, e.g. a loop that closes"),
+            );
+            return;
+        }
+        self.check_consistent(e, t, "a configuration constraint");
+        let Some(name) = name else { return };
+        self.sys.configuration_constraints.push(eom_mech::ConfigurationConstraint {
+            name,
+            description: text(&c.description),
+            value: e,
+        });
     }
 
     /// The declared speeds' symbols.
