@@ -459,3 +459,77 @@ fn a_general_four_bar_keeps_its_loop_and_its_energy() {
     let e = e.unwrap_err();
     assert!(e.residual.abs() > 0.1 && e.solved_for == ["theta_2", "theta_3"], "{e:?}");
 }
+
+/// The multipliers of Lagrange's equations with multipliers are the friction forces of
+/// the ground on the wheel along its rolling direction and sideways: in steady circular
+/// rolling the only horizontal force on the disc is the centripetal one,
+/// `m Ω² (R + r sin θ)` sideways toward the circle's centre (`R = r φ̇ / Ω`, the centre of
+/// mass `r sin θ` inside the contact's circle), and none along the rolling direction.
+#[test]
+fn steady_rolling_needs_the_centripetal_friction() {
+    let (m, r, g) = (2.0, 0.3, 9.81);
+    let model = tape("rolling_disc");
+    for (theta, omega) in [(0.35_f64, 1.7_f64), (-0.5, -2.4), (0.2, -0.8)] {
+        let (s, c) = theta.sin_cos();
+        let phid = (r / 4.0 * omega * omega * s * c - g * s) / (1.5 * r * omega * c) - omega * s;
+        let x0 = [0.0, 0.0, 0.0, theta, 0.0, omega, 0.0, phid];
+        let (rates, lambda) = model.multipliers(&x0, &[]).unwrap();
+        assert!(rates[2..].iter().all(|a| a.abs() < 1e-9), "steady: {rates:?}");
+        let radius = r * phid / omega;
+        let want = m * omega * omega * (radius + r * s);
+        assert!(lambda[0].abs() < 1e-9, "no force along the rolling direction: {lambda:?}");
+        assert!(close(lambda[1], want, 1e-9), "sideways {} against {want}", lambda[1]);
+    }
+    assert_eq!(model.constraint_names(), ["rim_rolling", "rim_sideways"]);
+}
+
+/// A disc whose centre's height is a coordinate of its own, `z`: eom adds the contact-height
+/// constraint `z − r cos θ = 0`, solves `z` where a motion starts, and the disc rolls as
+/// `rolling_disc.toml` does; the height row's multiplier is the normal force (`m g` in
+/// steady rolling, where the centre keeps its height).
+#[test]
+fn a_free_centre_gets_the_contact_height_constraint() {
+    let text = std::fs::read_to_string(eom_tests::model_path("rolling_disc")).unwrap();
+    let text = text
+        .replacen(
+            "[[coordinates]]\nname = \"psi\"",
+            "[[coordinates]]\nname = \"z\"\nunit = \"m\"\ndescription = \"Height of the centre\"\n\n[[coordinates]]\nname = \"psi\"",
+            1,
+        )
+        .replace(
+            "at = \"G\"",
+            "position = [\"x + r*sin(psi)*sin(theta)\", \"y - r*cos(psi)*sin(theta)\", \"z\"]",
+        );
+    let eq = eom_model::derive_str(&text, "free_z.toml", eom_mech::Method::Kane).unwrap();
+    let c = eq.constraints.as_ref().unwrap();
+    assert_eq!(c.configuration.len(), 1);
+    assert_eq!(c.configuration[0].0, "rim_height");
+    assert_eq!(eq.system.exprs.to_text(c.configuration[0].1), "-r*cos(theta) + z");
+    assert!(eom_report::text(&eq).contains("configuration[rim_height]: -r*cos(theta) + z = 0"));
+    let (free, lean) = (TapeModel::new(&eq).unwrap(), tape("rolling_disc"));
+    let data = reference();
+    for s in data["models"]["rolling_disc"]["states"].as_array().unwrap() {
+        let q = numbers(&s["q"]);
+        let mut x = vec![q[0], q[1], 0.0, q[2], q[3], q[4]];
+        x.extend(numbers(&s["u_independent"]));
+        free.complete_configuration(&mut x).unwrap();
+        assert!((x[2] - 0.3 * q[3].cos()).abs() < 1e-12, "z solved");
+        let mut y = q.clone();
+        y.extend(numbers(&s["u_independent"]));
+        let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+        assert!(free.accelerations(&x, &[], &mut a) && lean.accelerations(&y, &[], &mut b));
+        for k in 0..3 {
+            assert!(close(a[k], b[k], 1e-10), "{a:?} against {b:?}");
+        }
+    }
+    // Steady rolling: the normal force carries the weight.
+    let (m, r, g, theta, omega) = (2.0, 0.3, 9.81, 0.35_f64, 1.7_f64);
+    let (s, cth) = theta.sin_cos();
+    let phid = (r / 4.0 * omega * omega * s * cth - g * s) / (1.5 * r * omega * cth) - omega * s;
+    let mut x = vec![0.0, 0.0, 0.0, 0.0, theta, 0.0, omega, 0.0, phid];
+    free.complete_configuration(&mut x).unwrap();
+    let (_, lambda) = free.multipliers(&x, &[]).unwrap();
+    assert_eq!(free.constraint_names(), ["rim_rolling", "rim_sideways", "rim_height"]);
+    assert!(close(lambda[2], m * g, 1e-10), "normal force {} against m g", lambda[2]);
+    assert!(close(lambda[1], m * omega * omega * (r * phid / omega + r * s), 1e-9));
+}

@@ -11,6 +11,51 @@ use eom_tape::TapeModel;
 
 use crate::Failure;
 
+/// With velocity or configuration constraints: the multipliers `λ` of
+/// `M u̇ = F + Aᵀ λ` at every sample (Lagrange's equations with multipliers), one column
+/// `F_<row>` per row kept. A wheel's rows are the contact point's velocity along unit
+/// directions, so their multipliers are the friction forces of the ground on the wheel
+/// along its rolling direction and sideways, in N, and where the model leaves a wheel's
+/// centre free its `<wheel>_height` row's is the normal force, with the friction ratio
+/// `mu_<wheel>` that rolling needs; a declared row's is the generalized force it exerts per
+/// unit of the row.
+pub fn constraint_forces(run: &crate::simulate::Run) -> Vec<(String, Vec<f64>)> {
+    let model = &run.model;
+    let names = model.constraint_names();
+    let mut cols: Vec<(String, Vec<f64>)> =
+        names.iter().map(|r| (format!("F_{r}"), Vec::new())).collect();
+    // A wheel whose height is a constraint of its own has its normal force too: the
+    // friction ratio that rolling needs, `|F_t| / F_n`.
+    let row = |name: &str| names.iter().position(|r| r == name);
+    let wheels: Vec<(String, [usize; 3])> = names
+        .iter()
+        .filter_map(|r| r.strip_suffix("_height"))
+        .filter_map(|w| {
+            let found = [
+                row(&format!("{w}_rolling"))?,
+                row(&format!("{w}_sideways"))?,
+                row(&format!("{w}_height"))?,
+            ];
+            Some((w.to_string(), found))
+        })
+        .collect();
+    let forces = cols.len();
+    cols.extend(wheels.iter().map(|(w, _)| (format!("mu_{w}"), Vec::new())));
+    let mut u = vec![0.0; run.inputs.names.len()];
+    for (k, &t) in run.solution.times().iter().enumerate() {
+        let x = run.solution.state(k);
+        eom_sim::Input::value(&run.inputs, t, x, &mut u);
+        let lambda = model.multipliers(x, &u).map_or_else(|| vec![f64::NAN; forces], |m| m.1);
+        for (c, v) in cols.iter_mut().zip(&lambda) {
+            c.1.push(*v);
+        }
+        for (j, (_, [f, s, n])) in wheels.iter().enumerate() {
+            cols[forces + j].1.push(lambda[*f].hypot(lambda[*s]) / lambda[*n]);
+        }
+    }
+    cols
+}
+
 /// The reactions of a model (from Newton–Euler), compiled to a tape over
 /// `[q, q̇, q̈, u, parameters]` (the state, the speeds' rates, the inputs, the parameters).
 #[derive(Debug)]

@@ -28,7 +28,9 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "MODEL")]
     pub compare: Vec<PathBuf>,
     /// Add the joint and contact reactions (Newton–Euler) and the friction ratio
-    /// `mu_<contact> = |F_T|/F_N` that rolling needs, as columns.
+    /// `mu_<contact> = |F_T|/F_N` that rolling needs, as columns; with velocity or
+    /// configuration constraints, the constraint force `F_<row>` along each row (a wheel's
+    /// friction forces along its rolling direction and sideways).
     #[arg(long)]
     pub reactions: bool,
 }
@@ -301,10 +303,12 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
     }
     let bar = crate::progress(1 + args.compare.len() as u64, "simulating");
     let mut main = simulate_model(&args.model, &args.settings)?;
-    if args.reactions {
+    if args.reactions && main.model.constraint_names().is_empty() {
         let reactions = crate::reactions::Reactions::new(&args.model, &main.parameters)?;
         let columns = reactions.columns(&main.solution, &main.model, &main.inputs);
         main.extra.extend(columns);
+    } else if args.reactions {
+        main.extra.extend(crate::reactions::constraint_forces(&main));
     }
     bar.inc(1);
     let mut others = Vec::new();

@@ -105,6 +105,9 @@ pub struct WheelContact {
     pub scale: Id,
     /// From the centre to the contact point, ground components (`r (a (a·z) − z) / s`).
     pub to_contact: Vec3,
+    /// Where the model does not place the centre from the contact: the contact's height
+    /// `c_z + r n_z`, which eom holds by a configuration constraint `<name>_height`.
+    pub height: Option<Id>,
 }
 
 /// The velocity constraints of a set of equations, split into independent and dependent
@@ -187,9 +190,11 @@ pub(crate) fn constraints(
     let mut rows = Vec::new();
     let mut wheels = Vec::new();
     let frames = Frames::of(ex, system);
+    // The configuration constraints, (name, f): the wheels' heights where a model does not
+    // place a centre from its contact, then the model's.
+    let mut configuration: Vec<(String, Id)> = Vec::new();
     for w in &system.wheels {
         let (contact, pair) = wheel_rows(ex, system, &frames, w)?;
-        wheels.push(contact);
         for (axis, e) in pair.into_iter().enumerate() {
             rows.push(ConstraintRow {
                 name: format!("{}_{}", w.name, ["rolling", "sideways"][axis]),
@@ -197,6 +202,10 @@ pub(crate) fn constraints(
                 expression: e,
             });
         }
+        if let Some(h) = contact.height {
+            configuration.push((format!("{}_height", w.name), h));
+        }
+        wheels.push(contact);
     }
     for c in &system.velocity_constraints {
         rows.push(ConstraintRow {
@@ -205,10 +214,12 @@ pub(crate) fn constraints(
             expression: c.velocity,
         });
     }
-    for c in &system.configuration_constraints {
-        let rate = ex.dt(c.value);
+    configuration
+        .extend(system.configuration_constraints.iter().map(|c| (c.name.clone(), c.value)));
+    for (name, f) in &configuration {
+        let rate = ex.dt(*f);
         rows.push(ConstraintRow {
-            name: c.name.clone(),
+            name: name.clone(),
             origin: RowOrigin::Configuration,
             expression: rate,
         });
@@ -297,11 +308,10 @@ pub(crate) fn constraints(
             form.of(ex, g)
         })
         .collect();
-    let configuration: Vec<(String, Id)> = system
-        .configuration_constraints
-        .iter()
-        .filter(|c| rows.iter().any(|r| r.origin == RowOrigin::Configuration && r.name == c.name))
-        .map(|c| (c.name.clone(), form.of(ex, c.value)))
+    let configuration: Vec<(String, Id)> = configuration
+        .into_iter()
+        .filter(|c| rows.iter().any(|r| r.origin == RowOrigin::Configuration && r.name == c.0))
+        .map(|(name, f)| (name, form.of(ex, f)))
         .collect();
     let dependent_coordinates =
         dependent_coordinates(ex, state, &dependent, &configuration, &numeric)?;
@@ -458,19 +468,15 @@ fn wheel_rows(
             |s| system.parameter_value(s).or_else(|| is_coordinate(system, s).then_some(0.0));
         ex.eval(body.position[2], &value).is_ok_and(|z| z > 0.0)
     };
-    if !above || !same(ex, height, zero) {
-        return Err(MechError::Constraint {
-            of: Some(w.name.clone()),
-            what: format!(
-                "the centre of the wheel `{}` is not placed from its contact: its lowest \
-                 point is not on the ground z = 0 at every configuration",
-                w.name
-            ),
-            hint: "place the wheel's centre at the radius from its contact point (a point \
-                   [x, y, 0] offset by [0, 0, r] in the frame before the wheel's spin)"
-                .into(),
-        });
-    }
+    // Where the centre is not placed from the contact, the lowest point's height
+    // `c_z + r n_z` (with `n_z = −s`) is held by a configuration constraint of its own.
+    let free_height = if above && same(ex, height, zero) {
+        None
+    } else {
+        let rn = ex.mul2(w.radius, n[2]);
+        let h = ex.add2(body.position[2], rn);
+        Some(ex.canonical(h))
+    };
     let omega = frames.angular_velocity(ex, body).expect("a body with a frame turns");
     let arm: Vec3 = d.map(|x| ex.mul2(w.radius, x));
     let swept = crate::space::cross(ex, &omega, &arm);
@@ -495,7 +501,10 @@ fn wheel_rows(
         let rn = ex.mul2(w.radius, x);
         ex.canonical(rn)
     });
-    Ok((WheelContact { name: w.name.clone(), axle: a, scale, to_contact }, rows))
+    Ok((
+        WheelContact { name: w.name.clone(), axle: a, scale, to_contact, height: free_height },
+        rows,
+    ))
 }
 
 /// The axis of a frame (or its opposite) that is the unit downward direction in the plane

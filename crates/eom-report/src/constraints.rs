@@ -95,8 +95,16 @@ pub(crate) fn section(d: &mut Document, eq: &Equations) {
         } else {
             "A frame of the model has that direction as an axis, so the rows are written in it."
         };
+        let height = match w.height {
+            None => "The centre is placed from the contact, so the contact's height holds at every configuration.".to_string(),
+            Some(h) => format!(
+                "The model does not place the centre from the contact, so eom holds the contact's height by the configuration constraint `{}_height`, $c_z + r\\, n_z = {} = 0$, below.",
+                w.name,
+                tex(ex, h)
+            ),
+        };
         d.para(format!(
-            "The wheel `{}` rolls without slip on the ground plane: body `{}`, axle ${}$ of its frame, radius ${}$. With the axle $a$ in ground components, the contact point is $P = c + r\\, n$, $n$ the unit downward direction in the wheel's plane, perpendicular to $a$; $s = |a \\times z| = -n_z$. The centre is placed from the contact, so the contact's height holds at every configuration. The material point at $P$ does not slide, $v_P = v_c + r\\, \\omega \\times n = 0$, along the rolling direction $n \\times a$ and sideways, $z \\times (n \\times a)$ (rows `{}_rolling` and `{}_sideways`). {how}",
+            "The wheel `{}` rolls without slip on the ground plane: body `{}`, axle ${}$ of its frame, radius ${}$. With the axle $a$ in ground components, the contact point is $P = c + r\\, n$, $n$ the unit downward direction in the wheel's plane, perpendicular to $a$; $s = |a \\times z| = -n_z$. {height} The material point at $P$ does not slide, $v_P = v_c + r\\, \\omega \\times n = 0$, along the rolling direction $n \\times a$ and sideways, $z \\times (n \\times a)$ (rows `{}_rolling` and `{}_sideways`). {how}",
             w.name,
             wheel.body,
             wheel.axle.name(),

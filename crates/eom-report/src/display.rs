@@ -74,7 +74,7 @@ pub(crate) fn displayed(eq: &Equations) -> Cow<'_, Equations> {
             .chain(&mut c.acceleration)
             .for_each(&mut show);
         for w in &mut c.wheels {
-            w.axle.iter_mut().chain(&mut w.to_contact).for_each(&mut show);
+            w.axle.iter_mut().chain(&mut w.to_contact).chain(&mut w.height).for_each(&mut show);
             show(&mut w.scale);
         }
     }

@@ -77,6 +77,8 @@ pub struct TapeModel {
     parameter_names: Vec<String>,
     /// With velocity constraints: the split of the speeds, and the tape of `A` and `b`.
     constrained: Option<(Reduction, Tape)>,
+    /// The names of the constraint rows kept (none without constraints).
+    constraint_names: Vec<String>,
     /// With configuration constraints: the tape of `f(q)` and `∂f/∂q_d` (row-major), the
     /// constraints' names and the dependent coordinates.
     configuration: Option<Configuration>,
@@ -101,6 +103,7 @@ impl Clone for TapeModel {
             kinematic: self.kinematic,
             constrained: self.constrained.clone(),
             configuration: self.configuration.clone(),
+            constraint_names: self.constraint_names.clone(),
             names: self.names.clone(),
             input_names: self.input_names.clone(),
             parameter_names: self.parameter_names.clone(),
@@ -185,6 +188,10 @@ impl TapeModel {
             kinematic,
             constrained,
             configuration,
+            constraint_names: eq
+                .constraints
+                .as_ref()
+                .map_or_else(Vec::new, |c| c.rows.iter().map(|r| r.name.clone()).collect()),
             names,
             input_names: sys.inputs.iter().map(|u| u.name.clone()).collect(),
             parameter_names: sys.parameters.iter().map(|p| p.quantity.name.clone()).collect(),
@@ -349,6 +356,12 @@ impl TapeModel {
         let finite = m.iter().all(|v| v.is_finite());
         let speed = cholesky(&mut m, n)?;
         Some(Singular { speed: self.names[self.n + speed].clone(), finite })
+    }
+
+    /// The names of the constraint rows, in the order of [`TapeModel::multipliers`]'s `λ`
+    /// (none without constraints).
+    pub fn constraint_names(&self) -> &[String] {
+        &self.constraint_names
     }
 
     /// The residuals `f(q)` of the configuration constraints at the state `x`, by name

@@ -275,6 +275,16 @@ fn simulate_one(
             x0[k] = v;
         }
     }
+    // A closed loop: the dependent coordinates solved from the values given.
+    tape.complete_configuration(&mut x0).map_err(|e| {
+        failure(format!(
+            "the initial state does not close the configuration constraint `{}` (residual \
+             {:.3e}): no solution is near the values given for {}",
+            e.constraint,
+            e.residual,
+            e.solved_for.join(", ")
+        ))
+    })?;
     let n = (t_end * FPS).round() as usize + 1;
     let times: Vec<f64> = (0..n).map(|k| t_end * k as f64 / (n - 1) as f64).collect();
     let solution = Dopri5::new()
