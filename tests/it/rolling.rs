@@ -533,3 +533,26 @@ fn a_free_centre_gets_the_contact_height_constraint() {
     assert!(close(lambda[2], m * g, 1e-10), "normal force {} against m g", lambda[2]);
     assert!(close(lambda[1], m * omega * omega * (r * phid / omega + r * s), 1e-9));
 }
+
+/// Linearized where it hangs, the parallelogram four-bar oscillates at the closed form's
+/// `ω = sqrt((m₁/2 + m₃/2 + m₂) g a / J)`; the robot balancing upright has the unstable
+/// pitch mode of the paper's b = 1 model it reduces to.
+#[test]
+fn constrained_models_linearize_at_their_equilibria() {
+    use eom_control::LinearSystem;
+    let (m1, m2, m3, a, g) = (0.5_f64, 1.0_f64, 0.5_f64, 0.3_f64, 9.81_f64);
+    let model = tape("four_bar");
+    let h = -std::f64::consts::FRAC_PI_2;
+    let mut x = vec![h, 0.2, h + 0.1, 0.0];
+    model.complete_configuration(&mut x).unwrap();
+    let lin = LinearSystem::linearize(&model, &x, &[0.0]).unwrap();
+    let j = (m1 + m3) * a * a / 3.0 + m2 * a * a;
+    let omega = ((m1 / 2.0 + m3 / 2.0 + m2) * g * a / j).sqrt();
+    let largest = lin.eigenvalues().iter().map(|p| p.im.abs()).fold(0.0, f64::max);
+    assert!((largest - omega).abs() < 1e-6 * omega, "{largest} against {omega}");
+    let robot = LinearSystem::linearize(&tape("two_wheeled_robot"), &[0.0; 9], &[0.0, 0.0]);
+    let planar = LinearSystem::linearize(&tape("wheel_rod_motor"), &[0.0; 4], &[0.0]);
+    let unstable = |s: &LinearSystem| s.eigenvalues().iter().map(|p| p.re).fold(0.0, f64::max);
+    let (r, p) = (unstable(&robot.unwrap()), unstable(&planar.unwrap()));
+    assert!(r > 1.0 && (r - p).abs() < 1e-6 * p, "robot {r} against planar {p}");
+}

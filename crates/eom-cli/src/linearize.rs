@@ -64,8 +64,9 @@ pub enum Format {
 pub struct Prepared {
     /// The equations, their store holding the Jacobians' expressions.
     pub eq: Equations,
-    /// The exact derivatives at the point.
-    pub jacobians: Jacobians,
+    /// The exact derivatives at the point (`None` with constraints, whose `A` and `B` are
+    /// central differences: `linearize_constrained`).
+    pub jacobians: Option<Jacobians>,
     /// A, B and ẋ at the parameters' values.
     pub linearization: Linearization,
     /// `x = 0, phi = 0, …, T = 0`.
@@ -131,12 +132,7 @@ fn unknown(flag: &str, what: &str, name: &str, known: &[String]) -> Failure {
 pub fn prepare(path: &Path, args: &PointArgs) -> Result<Prepared, Failure> {
     let mut eq = crate::derive_model(path, eom_mech::Method::Lagrange)?;
     if eq.constraints.is_some() {
-        return Err(Failure::Model(format!(
-            "{}: linearization does not yet take velocity or configuration constraints \
-             (wheels, knife edges, closed loops): the equations would be linearized without \
-             them; `eom simulate` integrates the constrained motion",
-            path.display()
-        )));
+        return crate::linearize_constrained::prepare(path, args, eq);
     }
     let n = eq.dof();
     let nx = eq.state.len();
@@ -217,7 +213,13 @@ pub fn prepare(path: &Path, args: &PointArgs) -> Result<Prepared, Failure> {
             path.display()
         )));
     }
-    Ok(Prepared { eq, jacobians, linearization, described, path: path.to_path_buf() })
+    Ok(Prepared {
+        eq,
+        jacobians: Some(jacobians),
+        linearization,
+        described,
+        path: path.to_path_buf(),
+    })
 }
 
 /// A number for people: 6 significant digits, no trailing zeros, `0` for zero.
@@ -370,7 +372,9 @@ fn numeric_output(p: &Prepared, format: Format) -> Result<String, Failure> {
 
 fn header(p: &Prepared) -> String {
     let sys = p.system();
-    let kind = if p.linearization.exact_equilibrium {
+    let kind = if p.jacobians.is_none() {
+        "an equilibrium to rounding; A and B by central differences of the constrained motion"
+    } else if p.linearization.exact_equilibrium {
         "an equilibrium, exactly"
     } else {
         "an equilibrium to rounding"
@@ -387,7 +391,11 @@ fn header(p: &Prepared) -> String {
 fn latex_header(p: &Prepared) -> String {
     let ex = &p.eq.system.exprs;
     let mut names: Vec<String> = p.eq.coordinates().iter().map(|&s| ex.symbol_latex(s)).collect();
-    names.extend(p.eq.state.speeds.iter().map(|&s| ex.symbol_latex(s)));
+    let speeds: Vec<usize> = match &p.eq.constraints {
+        Some(c) => c.independent(p.eq.state.n_speeds()),
+        None => (0..p.eq.state.n_speeds()).collect(),
+    };
+    names.extend(speeds.iter().map(|&k| ex.symbol_latex(p.eq.state.speeds[k])));
     let inputs: Vec<String> = p.eq.inputs().iter().map(|&s| ex.symbol_latex(s)).collect();
     format!(
         "% {} linearized at {}\n\\[\n  x = {}^\\mathsf{{T}}, \\qquad u = {}^\\mathsf{{T}}, \\qquad \\delta\\dot x = A\\,\\delta x + B\\,\\delta u\n\\]\n",
@@ -400,9 +408,17 @@ fn latex_header(p: &Prepared) -> String {
 
 fn symbolic_output(p: &mut Prepared, format: Format) -> Result<String, Failure> {
     let n = p.eq.dof();
-    let state_space = p.jacobians.state_space(&mut p.eq.system.exprs);
+    let Some(jac) = p.jacobians.take() else {
+        return Err(Failure::Usage(format!(
+            "{}: --symbolic: with velocity or configuration constraints A and B go through \
+             numeric solves and are not written out symbolically; leave out --symbolic for \
+             their values",
+            p.path.display()
+        )));
+    };
+    let state_space = jac.state_space(&mut p.eq.system.exprs);
     let ex = &p.eq.system.exprs;
-    let jac = &p.jacobians;
+    let jac = &jac;
     let inputs = symbolic::input_names(&p.eq);
     let states = symbolic::state_names(&p.eq);
     let (coords, vels) = (states[..n].to_vec(), states[n..].to_vec());

@@ -16,6 +16,7 @@ mod codegen;
 mod control_study;
 mod derive;
 mod linearize;
+mod linearize_constrained;
 mod lqr;
 mod model_cmd;
 mod output;

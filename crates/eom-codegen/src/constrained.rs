@@ -18,7 +18,7 @@ use eom_mech::Constraints;
 use eom_sym::Id;
 
 use crate::emit::Emitter;
-use crate::module::{Module, array, bindings, doc, matrix, mf_block_text, used};
+use crate::module::{Module, array, bindings, doc, matrix, used};
 
 impl Module<'_> {
     fn constraints_of(&self) -> &Constraints {
@@ -160,29 +160,12 @@ s
     /// `accelerations`: the rates of all the speeds, the equations reduced to the
     /// independent ones numerically.
     pub(crate) fn constrained_accelerations(&mut self) {
-        let (sn, sp) = (self.lay.size, self.lay.arg);
-        let mf = self.mass_matrix_and_forcing();
-        doc(
-            &mut self.out,
+        let sp = self.lay.arg;
+        self.accelerations_with(
             "The rates of all the speeds at `(q, s)` with `s` satisfying the constraints: `M u̇ = F` reduced to the independent speeds, `(Tᵀ M T) u̇_i = Tᵀ (F − M [0; β])` with `T = [1; C]`, `A_d [C β] = [−A_i g]`, solved numerically (never a symbolic inverse), and `u̇_d = C u̇_i + β`.",
-        );
-        let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
-        let block = mf_block_text(&mut em, &mf, self.eq.state.n_speeds());
-        self.stats.rhs_ops = em.ops;
-        let out = &mut self.out;
-        let _ = writeln!(
-            out,
-            "#[inline]\npub fn accelerations(&self, q: &[F; N], {sp}: &[F; {sn}], u: &[F; NU]) -> [F; {sn}] {{"
-        );
-        let need = used(&self.ex, &mf);
-        out.push_str(&bindings(self.eq, &self.leaves, &need, "q", Some(sp), Some("u"), false));
-        out.push_str(&block);
-        let _ = writeln!(
-            out,
-            "let (a, _) = self.constraints(q);
-let g = self.constraint_acceleration(q, {sp});
-reduce(&eom_m, &eom_f, &a, &g)
-}}"
+            &format!(
+                "let (a, _) = self.constraints(q);\nlet g = self.constraint_acceleration(q, {sp});\nreduce(&eom_m, &eom_f, &a, &g)"
+            ),
         );
     }
 

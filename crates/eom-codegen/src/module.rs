@@ -521,12 +521,18 @@ impl<'a> Module<'a> {
     /// by the compiler, so the block is not written twice: at 64 links it is a megabyte of
     /// source). Its operations are the statistics' `rhs_ops`.
     fn accelerations(&mut self) {
+        self.accelerations_with(
+            "The accelerations `q̈`, solving `M q̈ = F` numerically (never a symbolic inverse).",
+            "solve(&eom_m, &eom_f)",
+        );
+    }
+
+    /// `accelerations` documented by `what`, the `M`, `F` block followed by `solve`, the
+    /// statements that end it (with `eom_m` and `eom_f` in scope).
+    pub(crate) fn accelerations_with(&mut self, what: &str, solve: &str) {
         let (sn, sp) = (self.lay.size, self.lay.arg);
         let mf = self.mass_matrix_and_forcing();
-        doc(
-            &mut self.out,
-            "The accelerations `q̈`, solving `M q̈ = F` numerically (never a symbolic inverse).",
-        );
+        doc(&mut self.out, what);
         let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
         let block = mf_block_text(&mut em, &mf, self.eq.state.n_speeds());
         self.stats.rhs_ops = em.ops;
@@ -538,7 +544,7 @@ impl<'a> Module<'a> {
         let need = used(&self.ex, &mf);
         out.push_str(&bindings(self.eq, &self.leaves, &need, "q", Some(sp), Some("u"), false));
         out.push_str(&block);
-        let _ = writeln!(out, "solve(&eom_m, &eom_f)\n}}");
+        let _ = writeln!(out, "{solve}\n}}");
     }
 
     /// `rhs`: `ẋ = [q̇, u̇]` from the kinematic equations and `accelerations`. Where every
