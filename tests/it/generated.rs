@@ -281,7 +281,7 @@ macro_rules! for_every_model {
 }
 
 /// Every model file has its checked-in module here (a new model must be added above), or,
-/// with velocity constraints (a state of the independent speeds, no Jacobians), in
+/// with velocity constraints (a state of the independent speeds, one `jacobians`), in
 /// `rolling.rs`.
 #[test]
 fn every_model_file_is_covered() {

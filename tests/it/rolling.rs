@@ -556,3 +556,73 @@ fn constrained_models_linearize_at_their_equilibria() {
     let (r, p) = (unstable(&robot.unwrap()), unstable(&planar.unwrap()));
     assert!(r > 1.0 && (r - p).abs() < 1e-6 * p, "robot {r} against planar {p}");
 }
+
+/// The generated Jacobians of the constrained models against central differences of their
+/// generated `rhs`, at states off every equilibrium (with inputs where a model has them).
+#[test]
+fn generated_constrained_jacobians_match_central_differences() {
+    use eom_models::{chaplygin_sleigh, four_bar, rolling_disc, two_wheeled_robot};
+    fn check<const NX: usize, const NU: usize>(
+        name: &str,
+        rhs: impl Fn(&[f64; NX], &[f64; NU]) -> [f64; NX],
+        jacobians: impl Fn(&[f64; NX], &[f64; NU]) -> ([[f64; NX]; NX], [[f64; NU]; NX]),
+        x: [f64; NX],
+        u: [f64; NU],
+    ) {
+        let (ja, jb) = jacobians(&x, &u);
+        let h = 1e-6;
+        for k in 0..NX {
+            let (mut xp, mut xm) = (x, x);
+            xp[k] += h;
+            xm[k] -= h;
+            let (fp, fm) = (rhs(&xp, &u), rhs(&xm, &u));
+            for i in 0..NX {
+                let fd = (fp[i] - fm[i]) / (2.0 * h);
+                assert!(
+                    (ja[i][k] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "{name}: ∂ẋ{i}/∂x{k} {} against {fd}",
+                    ja[i][k]
+                );
+            }
+        }
+        for w in 0..NU {
+            let (mut up, mut um) = (u, u);
+            up[w] += h;
+            um[w] -= h;
+            let (fp, fm) = (rhs(&x, &up), rhs(&x, &um));
+            for i in 0..NX {
+                let fd = (fp[i] - fm[i]) / (2.0 * h);
+                assert!((jb[i][w] - fd).abs() < 1e-6 * (1.0 + fd.abs()), "{name}: ∂ẋ{i}/∂u{w}");
+            }
+        }
+    }
+    let m = rolling_disc::RollingDisc::default();
+    check(
+        "rolling_disc",
+        |x, u| m.rhs(x, u),
+        |x, u| m.jacobians(x, u),
+        [0.3, -0.2, 0.7, 0.4, 1.1, 1.3, -0.6, 4.0],
+        [],
+    );
+    let m = chaplygin_sleigh::ChaplyginSleigh::default();
+    check(
+        "chaplygin_sleigh",
+        |x, u| m.rhs(x, u),
+        |x, u| m.jacobians(x, u),
+        [0.3, -0.2, 0.7, 0.5, 1.5],
+        [],
+    );
+    let m = two_wheeled_robot::TwoWheeledRobot::default();
+    check(
+        "two_wheeled_robot",
+        |x, u| m.rhs(x, u),
+        |x, u| m.jacobians(x, u),
+        [0.3, -0.2, 0.7, 0.2, 1.0, -2.0, 0.5, 3.0, -1.0],
+        [0.4, -0.1],
+    );
+    // The four-bar off its closed loop would not be a state: closed first.
+    let mut x = vec![-1.0, 0.3, -0.8, 0.7];
+    tape("four_bar").complete_configuration(&mut x).unwrap();
+    let m = four_bar::FourBar::default();
+    check("four_bar", |x, u| m.rhs(x, u), |x, u| m.jacobians(x, u), x.try_into().unwrap(), [0.2]);
+}

@@ -180,32 +180,40 @@ s
         let _ = writeln!(
             self.out,
             "pub fn rhs(&self, x: &[F; NX], u: &[F; NU]) -> [F; NX] {{
-let mut q = [F::zero(); N];
-q.copy_from_slice(&x[..N]);
-let s = self.speeds(x);
-let eom_a = self.accelerations(&q, &s, u);"
+let mut eom_q = [F::zero(); N];
+eom_q.copy_from_slice(&x[..N]);
+let eom_s = self.speeds(x);
+let eom_a = self.accelerations(&eom_q, &eom_s, u);"
         );
         let items: Vec<String> = if self.lay.identity {
-            (0..n).map(|i| format!("s[{i}]")).collect()
+            (0..n).map(|i| format!("eom_s[{i}]")).collect()
         } else {
             let kinematic = &eq.state.kinematic;
             let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
             let codes = em.emit(kinematic);
             let need = used(&self.ex, kinematic);
             let out = &mut self.out;
-            out.push_str(&bindings(eq, &self.leaves, &need, "(&q)", Some("(&s)"), None, false));
+            out.push_str(&bindings(
+                eq,
+                &self.leaves,
+                &need,
+                "(&eom_q)",
+                Some("(&eom_s)"),
+                None,
+                false,
+            ));
             out.push_str(&em.lines.join("\n"));
             out.push('\n');
             codes
         };
         let out = &mut self.out;
-        let _ = writeln!(out, "let mut dx = [F::zero(); NX];");
+        let _ = writeln!(out, "let mut eom_dx = [F::zero(); NX];");
         for (i, e) in items.iter().enumerate() {
-            let _ = writeln!(out, "dx[{i}] = {e};");
+            let _ = writeln!(out, "eom_dx[{i}] = {e};");
         }
         let _ = writeln!(
             out,
-            "for (j, &k) in INDEPENDENT.iter().enumerate() {{ dx[N + j] = eom_a[k]; }}\ndx\n}}"
+            "for (j, &c) in INDEPENDENT.iter().enumerate() {{ eom_dx[N + j] = eom_a[c]; }}\neom_dx\n}}"
         );
     }
 
@@ -309,4 +317,237 @@ fn reduce<F: Float>(m: &[[F; {sn}]; {sn}], f: &[F; {sn}], a: &[[F; {sn}]; NC], g
 }}
 "
     )
+}
+
+/// The symbolic pieces of a constrained module's Jacobians (see
+/// [`Module::constrained_jacobians`]).
+struct Pieces {
+    /// The locals of the symbols, the placeholders `eom_a[k]` and `eom_mu[r]` among them.
+    leaves: std::collections::HashMap<eom_sym::Symbol, String>,
+    /// For each of `y = [q, s]` (all coordinates, then all speeds), the derivative of the
+    /// KKT right-hand side less `∂K/∂y z`: `∂F/∂y − (∂M/∂y) a − (∂A/∂y)ᵀ μ` (`NS`
+    /// entries), then `∂g/∂y − (∂A/∂y) a` (`NC`).
+    columns: Vec<Id>,
+    /// `∂e/∂q_j` of the rows `e = A s − b`, for each coordinate in turn (`NC` each).
+    rows_q: Vec<Id>,
+    /// `∂F/∂w` for each input in turn (`NS` each).
+    inputs: Vec<Id>,
+    /// The kinematic equations' derivatives by `y`, for each equation in turn (`N + NS`
+    /// each; empty where every kinematic equation is `q̇ᵢ = sᵢ`).
+    kinematic: Vec<Id>,
+}
+
+impl Module<'_> {
+    /// The pieces of the Jacobians, differentiated in the module's store.
+    fn jacobian_pieces(&mut self) -> Pieces {
+        use eom_sym::SymbolKind;
+        let eq = self.eq;
+        let c = self.constraints_of().clone();
+        let (ns, nc) = (eq.state.n_speeds(), c.rows.len());
+        let canonical = eq.form == eom_mech::Form::Canonical;
+        let mut leaves = self.leaves.clone();
+        let ex = &mut self.ex;
+        let mut placeholder = |ex: &mut eom_sym::Exprs, name: String, local: String| {
+            let s = ex.declare(&name, SymbolKind::Plain).expect("a reserved name");
+            leaves.insert(s, local);
+            ex.sym(s)
+        };
+        let a: Vec<Id> =
+            (0..ns).map(|k| placeholder(ex, format!("eom_a{k}"), format!("eom_a[{k}]"))).collect();
+        let mu: Vec<Id> = (0..nc)
+            .map(|r| placeholder(ex, format!("eom_mu{r}"), format!("eom_mu[{r}]")))
+            .collect();
+        let form = |ex: &mut eom_sym::Exprs, e: Id| if canonical { ex.canonical(e) } else { e };
+        let y: Vec<eom_sym::Symbol> =
+            eq.state.coordinates.iter().chain(&eq.state.speeds).copied().collect();
+        let mut columns = Vec::with_capacity(y.len() * (ns + nc));
+        for &v in &y {
+            for i in 0..ns {
+                let mut terms = vec![ex.diff(eq.forcing[i], v)];
+                for (&m, &ak) in eq.mass_matrix[i].iter().zip(&a) {
+                    let dm = ex.diff(m, v);
+                    let t = ex.mul2(dm, ak);
+                    terms.push(ex.neg(t));
+                }
+                for (row, &mr) in c.matrix.iter().zip(&mu) {
+                    let da = ex.diff(row[i], v);
+                    let t = ex.mul2(da, mr);
+                    terms.push(ex.neg(t));
+                }
+                let e = ex.add(&terms);
+                columns.push(form(ex, e));
+            }
+            for (row, &gr) in c.matrix.iter().zip(&c.acceleration) {
+                let mut terms = vec![ex.diff(gr, v)];
+                for (&arow, &ak) in row.iter().zip(&a) {
+                    let da = ex.diff(arow, v);
+                    let t = ex.mul2(da, ak);
+                    terms.push(ex.neg(t));
+                }
+                let e = ex.add(&terms);
+                columns.push(form(ex, e));
+            }
+        }
+        let mut rows_q = Vec::new();
+        for &q in &eq.state.coordinates {
+            for r in &c.rows {
+                let d = ex.diff(r.expression, q);
+                rows_q.push(form(ex, d));
+            }
+        }
+        let mut inputs = Vec::new();
+        for w in &eq.system.inputs {
+            for i in 0..ns {
+                let d = ex.diff(eq.forcing[i], w.symbol);
+                inputs.push(form(ex, d));
+            }
+        }
+        let mut kinematic = Vec::new();
+        if !self.lay.identity {
+            for &k in &eq.state.kinematic {
+                for &v in &y {
+                    let d = ex.diff(k, v);
+                    kinematic.push(form(ex, d));
+                }
+            }
+        }
+        Pieces { leaves, columns, rows_q, inputs, kinematic }
+    }
+
+    /// `state_jacobian` and `input_jacobian` of a constrained module, exact: the motion's
+    /// accelerations `a` and multipliers solve `K z = r`, `K = [M Aᵀ; A 0]`, `z = [a; μ]`,
+    /// `r = [F; g]` (Lagrange's equations with multipliers, the same motion as the reduced
+    /// equations), so `K ∂z/∂y = ∂r/∂y − (∂K/∂y) z` for each coordinate and speed `y`, the
+    /// derivatives symbolic and the solves numeric; the state's speeds reach all the speeds
+    /// through `∂u_i/∂u_i = 1`, `∂u_d/∂u_i = C` and `∂u_d/∂q = −A_d⁻¹ ∂(A s − b)/∂q`.
+    pub(crate) fn constrained_jacobians(&mut self) {
+        let p = self.jacobian_pieces();
+        let eq = self.eq;
+        let sn = self.lay.size;
+        let (ns, nc) = (eq.state.n_speeds(), self.constraints_of().rows.len());
+        let mut em = Emitter::new(&self.ex, p.leaves.clone(), &self.prefix);
+        let cols = em.emit(&p.columns);
+        let rows_q = em.emit(&p.rows_q);
+        let eom_kin = em.emit(&p.kinematic);
+        let inputs = em.emit(&p.inputs);
+        let mut roots: Vec<Id> = p.columns.clone();
+        roots.extend(&p.rows_q);
+        roots.extend(&p.kinematic);
+        roots.extend(&p.inputs);
+        let mut need = used(&self.ex, &roots);
+        need.retain(|s| !p.leaves[s].starts_with("eom_"));
+        let out = &mut self.out;
+        doc(
+            out,
+            "The Jacobians `∂ẋ/∂x` and `∂ẋ/∂u` of [`Self::eom_rhs`] at `(x, u)` (rows by state; exact: the derivatives symbolic, the solves of `[M Aᵀ; A 0]`, of `A_d` and of the dependent speeds numeric).",
+        );
+        let _ = writeln!(
+            out,
+            "pub fn jacobians(&self, x: &[F; NX], u: &[F; NU]) -> ([[F; NX]; NX], [[F; NU]; NX]) {{
+const NK: usize = {sn} + NC;
+const NY: usize = N + {sn};
+let mut eom_q = [F::zero(); N];
+eom_q.copy_from_slice(&x[..N]);
+let eom_s = self.speeds(x);
+let (eom_am, _) = self.constraints(&eom_q);
+let eom_m = self.mass_matrix(&eom_q);
+let eom_f = self.forcing(&eom_q, &eom_s, u);
+let eom_g = self.constraint_acceleration(&eom_q, &eom_s);
+let mut eom_k = [[F::zero(); NK]; NK];
+let mut eom_z = [[F::zero(); 1]; NK];
+for i in 0..{sn} {{
+    for j in 0..{sn} {{ eom_k[i][j] = eom_m[i][j]; }}
+    for r in 0..NC {{ eom_k[i][{sn} + r] = eom_am[r][i]; eom_k[{sn} + r][i] = eom_am[r][i]; }}
+    eom_z[i][0] = eom_f[i];
+}}
+for r in 0..NC {{ eom_z[{sn} + r][0] = eom_g[r]; }}
+let eom_kk = eom_k;
+let _ = lu_solve(&mut eom_k, &mut eom_z);
+let mut eom_a = [F::zero(); {sn}];
+for i in 0..{sn} {{ eom_a[i] = eom_z[i][0]; }}
+let mut eom_mu = [F::zero(); NC];
+for r in 0..NC {{ eom_mu[r] = eom_z[{sn} + r][0]; }}"
+        );
+        out.push_str(&bindings(
+            eq,
+            &p.leaves,
+            &need,
+            "(&eom_q)",
+            Some("(&eom_s)"),
+            Some("u"),
+            false,
+        ));
+        out.push_str(&em.lines.join("\n"));
+        out.push('\n');
+        // ∂z/∂y: K D = P, P by columns of y.
+        let _ = writeln!(out, "let mut eom_d = [[F::zero(); NY]; NK];");
+        for (e, code) in cols.iter().enumerate() {
+            let _ = writeln!(out, "eom_d[{}][{}] = {code};", e % (ns + nc), e / (ns + nc));
+        }
+        let _ =
+            writeln!(out, "let mut eom_kd = eom_kk;\nlet _ = lu_solve(&mut eom_kd, &mut eom_d);");
+        // ∂u/∂x over all the speeds: C from A_d C = −A_i, and −A_d⁻¹ ∂e/∂q.
+        let _ = writeln!(
+            out,
+            "let mut eom_ad = [[F::zero(); NC]; NC];
+let mut eom_rhs = [[F::zero(); NX]; NC];
+for r in 0..NC {{
+    for (j, &c) in DEPENDENT.iter().enumerate() {{ eom_ad[r][j] = eom_am[r][c]; }}
+    for (j, &c) in INDEPENDENT.iter().enumerate() {{ eom_rhs[r][N + j] = -eom_am[r][c]; }}
+}}"
+        );
+        for (e, code) in rows_q.iter().enumerate() {
+            let _ = writeln!(out, "eom_rhs[{}][{}] = -({code});", e % nc, e / nc);
+        }
+        let _ = writeln!(
+            out,
+            "let _ = lu_solve(&mut eom_ad, &mut eom_rhs);
+let mut eom_du = [[F::zero(); NX]; {sn}];
+for (j, &c) in INDEPENDENT.iter().enumerate() {{ eom_du[c][N + j] = F::one(); }}
+for (r, &c) in DEPENDENT.iter().enumerate() {{ for j in 0..NX {{ eom_du[c][j] = eom_rhs[r][j]; }} }}
+// The total derivative of y = [q, s] by x, then of the rates.
+let mut eom_dy = [[F::zero(); NX]; NY];
+for j in 0..N {{ eom_dy[j][j] = F::one(); }}
+for l in 0..{sn} {{ for j in 0..NX {{ eom_dy[N + l][j] = eom_du[l][j]; }} }}
+let mut eom_ja = [[F::zero(); NX]; NX];
+for (jj, &c) in INDEPENDENT.iter().enumerate() {{
+    for j in 0..NX {{
+        let mut v = F::zero();
+        for l in 0..NY {{ v = v + eom_d[c][l] * eom_dy[l][j]; }}
+        eom_ja[N + jj][j] = v;
+    }}
+}}"
+        );
+        if self.lay.identity {
+            let _ = writeln!(
+                out,
+                "for i in 0..N {{ for j in 0..NX {{ eom_ja[i][j] = eom_du[i][j]; }} }}"
+            );
+        } else {
+            let _ = writeln!(out, "let mut eom_kin = [[F::zero(); NY]; N];");
+            let ny = eq.dof() + ns;
+            for (e, code) in eom_kin.iter().enumerate() {
+                let _ = writeln!(out, "eom_kin[{}][{}] = {code};", e / ny, e % ny);
+            }
+            let _ = writeln!(
+                out,
+                "for i in 0..N {{ for j in 0..NX {{ let mut v = F::zero(); for l in 0..NY {{ v = v + eom_kin[i][l] * eom_dy[l][j]; }} eom_ja[i][j] = v; }} }}"
+            );
+        }
+        // ∂ẋ/∂u: K ∂z/∂w = [∂F/∂w; 0].
+        let _ = writeln!(out, "let mut eom_pw = [[F::zero(); NU]; NK];");
+        for (e, code) in inputs.iter().enumerate() {
+            let _ = writeln!(out, "eom_pw[{}][{}] = {code};", e % ns, e / ns);
+        }
+        let _ = writeln!(
+            out,
+            "let mut eom_kw = eom_kk;
+let _ = lu_solve(&mut eom_kw, &mut eom_pw);
+let mut eom_jb = [[F::zero(); NU]; NX];
+for (jj, &c) in INDEPENDENT.iter().enumerate() {{ for w in 0..NU {{ eom_jb[N + jj][w] = eom_pw[c][w]; }} }}
+let _ = (&eom_a, &eom_mu);
+(eom_ja, eom_jb)
+}}"
+        );
+    }
 }

@@ -186,10 +186,12 @@ pub(crate) fn module(eq: &Equations, opts: &Options) -> (String, Stats, Vec<usiz
         m.total_energy();
     }
     m.cut();
-    // The Jacobians of a constrained model would differentiate through its numeric solves:
-    // not generated yet (`Dynamics::jacobian` says so, and `linearize` differences).
-    if opts.jacobians && !constrained {
-        m.jacobians();
+    if opts.jacobians {
+        if constrained {
+            m.constrained_jacobians();
+        } else {
+            m.jacobians();
+        }
     }
     m.cut();
     let _ = writeln!(m.out, "}}");
@@ -844,8 +846,9 @@ impl<'a> Module<'a> {
             );
             names = Some(kept);
         }
-        let jacobian = self.opts.jacobians && self.eq.constraints.is_none();
-        dynamics_impl(&mut self.out, &self.ty, path, names.as_deref(), jacobian);
+        let jacobian = self.opts.jacobians;
+        let joint = self.eq.constraints.is_some();
+        dynamics_impl(&mut self.out, &self.ty, path, names.as_deref(), (jacobian, joint));
     }
 }
 
@@ -1050,7 +1053,7 @@ pub(crate) fn dynamics_impl(
     ty: &str,
     path: &str,
     names: Option<&[String]>,
-    jacobian: bool,
+    (jacobian, joint): (bool, bool),
 ) {
     let names = match names {
         None => "let mut names: ::std::vec::Vec<::std::string::String> = COORDINATES.iter().map(|c| ::std::string::ToString::to_string(c)).collect();
@@ -1067,8 +1070,7 @@ pub(crate) fn dynamics_impl(
         xs.copy_from_slice(x);
         let mut us = [0.0; NU];
         us.copy_from_slice(u);
-        let ja = self.state_jacobian(&xs, &us);
-        let jb = self.input_jacobian(&xs, &us);
+        JACOBIANS
         for i in 0..NX {
             a[i * NX..(i + 1) * NX].copy_from_slice(&ja[i]);
             b[i * NU..(i + 1) * NU].copy_from_slice(&jb[i]);
@@ -1078,6 +1080,12 @@ pub(crate) fn dynamics_impl(
     } else {
         ""
     };
+    let both = if joint {
+        "let (ja, jb) = self.jacobians(&xs, &us);"
+    } else {
+        "let ja = self.state_jacobian(&xs, &us);\n        let jb = self.input_jacobian(&xs, &us);"
+    };
+    let jacobian = jacobian.replace("JACOBIANS", both);
     let _ = writeln!(
         out,
         "impl {path} for {ty}<f64> {{

@@ -14,8 +14,25 @@ const KEYWORDS: &[&str] = &[
 ];
 
 /// Items the generated module defines; a model name equal to one would collide.
-pub(crate) const GENERATED: &[&str] =
-    &["N", "NU", "NX", "COORDINATES", "INPUTS", "PARAMETERS", "Params", "k", "solve", "Float"];
+pub(crate) const GENERATED: &[&str] = &[
+    "N",
+    "NU",
+    "NX",
+    "NS",
+    "NC",
+    "NI",
+    "DEPENDENT",
+    "INDEPENDENT",
+    "COORDINATES",
+    "INPUTS",
+    "PARAMETERS",
+    "Params",
+    "k",
+    "solve",
+    "lu_solve",
+    "reduce",
+    "Float",
+];
 
 /// UpperCamelCase of a snake_case name: `wheel_rod` → `WheelRod`.
 pub fn camel_case(name: &str) -> String {

@@ -162,21 +162,21 @@ pub mod chaplygin_sleigh {
         }
         /// The state-space right-hand side `ẋ = [q̇, u̇_i]` for the state `x = [q, u_i]`, the dependent speeds solved from the constraints.
         pub fn rhs(&self, x: &[F; NX], u: &[F; NU]) -> [F; NX] {
-            let mut q = [F::zero(); N];
-            q.copy_from_slice(&x[..N]);
-            let s = self.speeds(x);
-            let eom_a = self.accelerations(&q, &s, u);
-            let [_, _, theta] = *(&q);
-            let [u, v, w] = *(&s);
+            let mut eom_q = [F::zero(); N];
+            eom_q.copy_from_slice(&x[..N]);
+            let eom_s = self.speeds(x);
+            let eom_a = self.accelerations(&eom_q, &eom_s, u);
+            let [_, _, theta] = *(&eom_q);
+            let [u, v, w] = *(&eom_s);
             let (t0, t1) = theta.sin_cos();
-            let mut dx = [F::zero(); NX];
-            dx[0] = t1 * u - t0 * v;
-            dx[1] = t1 * v + t0 * u;
-            dx[2] = w;
-            for (j, &k) in INDEPENDENT.iter().enumerate() {
-                dx[N + j] = eom_a[k];
+            let mut eom_dx = [F::zero(); NX];
+            eom_dx[0] = t1 * u - t0 * v;
+            eom_dx[1] = t1 * v + t0 * u;
+            eom_dx[2] = w;
+            for (j, &c) in INDEPENDENT.iter().enumerate() {
+                eom_dx[N + j] = eom_a[c];
             }
-            dx
+            eom_dx
         }
         /// The kinetic energy `K`:
         ///
@@ -204,6 +204,159 @@ pub mod chaplygin_sleigh {
             q.copy_from_slice(&x[..N]);
             let s = self.speeds(x);
             self.kinetic_energy(&q, &s) + self.potential_energy(&q)
+        }
+        /// The Jacobians `∂ẋ/∂x` and `∂ẋ/∂u` of [`Self::eom_rhs`] at `(x, u)` (rows by state; exact: the derivatives symbolic, the solves of `[M Aᵀ; A 0]`, of `A_d` and of the dependent speeds numeric).
+        pub fn jacobians(
+            &self,
+            x: &[F; NX],
+            u: &[F; NU],
+        ) -> ([[F; NX]; NX], [[F; NU]; NX]) {
+            const NK: usize = N + NC;
+            const NY: usize = N + N;
+            let mut eom_q = [F::zero(); N];
+            eom_q.copy_from_slice(&x[..N]);
+            let eom_s = self.speeds(x);
+            let (eom_am, _) = self.constraints(&eom_q);
+            let eom_m = self.mass_matrix(&eom_q);
+            let eom_f = self.forcing(&eom_q, &eom_s, u);
+            let eom_g = self.constraint_acceleration(&eom_q, &eom_s);
+            let mut eom_k = [[F::zero(); NK]; NK];
+            let mut eom_z = [[F::zero(); 1]; NK];
+            for i in 0..N {
+                for j in 0..N {
+                    eom_k[i][j] = eom_m[i][j];
+                }
+                for r in 0..NC {
+                    eom_k[i][N + r] = eom_am[r][i];
+                    eom_k[N + r][i] = eom_am[r][i];
+                }
+                eom_z[i][0] = eom_f[i];
+            }
+            for r in 0..NC {
+                eom_z[N + r][0] = eom_g[r];
+            }
+            let eom_kk = eom_k;
+            let _ = lu_solve(&mut eom_k, &mut eom_z);
+            let mut eom_a = [F::zero(); N];
+            for i in 0..N {
+                eom_a[i] = eom_z[i][0];
+            }
+            let mut eom_mu = [F::zero(); NC];
+            for r in 0..NC {
+                eom_mu[r] = eom_z[N + r][0];
+            }
+            let Params { m, a, .. } = self.params;
+            let [_, _, theta] = *(&eom_q);
+            let [u, v, w] = *(&eom_s);
+            let (t0, t1) = theta.sin_cos();
+            let mut eom_d = [[F::zero(); NY]; NK];
+            eom_d[0][0] = F::zero();
+            eom_d[1][0] = F::zero();
+            eom_d[2][0] = F::zero();
+            eom_d[3][0] = F::zero();
+            eom_d[0][1] = F::zero();
+            eom_d[1][1] = F::zero();
+            eom_d[2][1] = F::zero();
+            eom_d[3][1] = F::zero();
+            eom_d[0][2] = F::zero();
+            eom_d[1][2] = F::zero();
+            eom_d[2][2] = F::zero();
+            eom_d[3][2] = F::zero();
+            eom_d[0][3] = F::zero();
+            eom_d[1][3] = -(m * w);
+            eom_d[2][3] = -(a * m * w);
+            eom_d[3][3] = F::zero();
+            eom_d[0][4] = m * w;
+            eom_d[1][4] = F::zero();
+            eom_d[2][4] = F::zero();
+            eom_d[3][4] = F::zero();
+            eom_d[0][5] = k::<F>(2.0) * a * m * w + m * v;
+            eom_d[1][5] = -(m * u);
+            eom_d[2][5] = -(a * m * u);
+            eom_d[3][5] = F::zero();
+            let mut eom_kd = eom_kk;
+            let _ = lu_solve(&mut eom_kd, &mut eom_d);
+            let mut eom_ad = [[F::zero(); NC]; NC];
+            let mut eom_rhs = [[F::zero(); NX]; NC];
+            for r in 0..NC {
+                for (j, &c) in DEPENDENT.iter().enumerate() {
+                    eom_ad[r][j] = eom_am[r][c];
+                }
+                for (j, &c) in INDEPENDENT.iter().enumerate() {
+                    eom_rhs[r][N + j] = -eom_am[r][c];
+                }
+            }
+            eom_rhs[0][0] = -(F::zero());
+            eom_rhs[0][1] = -(F::zero());
+            eom_rhs[0][2] = -(F::zero());
+            let _ = lu_solve(&mut eom_ad, &mut eom_rhs);
+            let mut eom_du = [[F::zero(); NX]; N];
+            for (j, &c) in INDEPENDENT.iter().enumerate() {
+                eom_du[c][N + j] = F::one();
+            }
+            for (r, &c) in DEPENDENT.iter().enumerate() {
+                for j in 0..NX {
+                    eom_du[c][j] = eom_rhs[r][j];
+                }
+            }
+            let mut eom_dy = [[F::zero(); NX]; NY];
+            for j in 0..N {
+                eom_dy[j][j] = F::one();
+            }
+            for l in 0..N {
+                for j in 0..NX {
+                    eom_dy[N + l][j] = eom_du[l][j];
+                }
+            }
+            let mut eom_ja = [[F::zero(); NX]; NX];
+            for (jj, &c) in INDEPENDENT.iter().enumerate() {
+                for j in 0..NX {
+                    let mut v = F::zero();
+                    for l in 0..NY {
+                        v = v + eom_d[c][l] * eom_dy[l][j];
+                    }
+                    eom_ja[N + jj][j] = v;
+                }
+            }
+            let mut eom_kin = [[F::zero(); NY]; N];
+            eom_kin[0][0] = F::zero();
+            eom_kin[0][1] = F::zero();
+            eom_kin[0][2] = -t1 * v - t0 * u;
+            eom_kin[0][3] = t1;
+            eom_kin[0][4] = -t0;
+            eom_kin[0][5] = F::zero();
+            eom_kin[1][0] = F::zero();
+            eom_kin[1][1] = F::zero();
+            eom_kin[1][2] = t1 * u - t0 * v;
+            eom_kin[1][3] = t0;
+            eom_kin[1][4] = t1;
+            eom_kin[1][5] = F::zero();
+            eom_kin[2][0] = F::zero();
+            eom_kin[2][1] = F::zero();
+            eom_kin[2][2] = F::zero();
+            eom_kin[2][3] = F::zero();
+            eom_kin[2][4] = F::zero();
+            eom_kin[2][5] = F::one();
+            for i in 0..N {
+                for j in 0..NX {
+                    let mut v = F::zero();
+                    for l in 0..NY {
+                        v = v + eom_kin[i][l] * eom_dy[l][j];
+                    }
+                    eom_ja[i][j] = v;
+                }
+            }
+            let mut eom_pw = [[F::zero(); NU]; NK];
+            let mut eom_kw = eom_kk;
+            let _ = lu_solve(&mut eom_kw, &mut eom_pw);
+            let mut eom_jb = [[F::zero(); NU]; NX];
+            for (jj, &c) in INDEPENDENT.iter().enumerate() {
+                for w in 0..NU {
+                    eom_jb[N + jj][w] = eom_pw[c][w];
+                }
+            }
+            let _ = (&eom_a, &eom_mu);
+            (eom_ja, eom_jb)
         }
     }
     /// A constant in the scalar type (exact for `f32` and `f64`; NaN if unrepresentable).
@@ -391,6 +544,25 @@ pub mod chaplygin_sleigh {
             let mut us = [0.0; NU];
             us.copy_from_slice(u);
             dx.copy_from_slice(&ChaplyginSleigh::<f64>::rhs(self, &xs, &us));
+        }
+        fn jacobian(
+            &self,
+            _t: f64,
+            x: &[f64],
+            u: &[f64],
+            a: &mut [f64],
+            b: &mut [f64],
+        ) -> bool {
+            let mut xs = [0.0; NX];
+            xs.copy_from_slice(x);
+            let mut us = [0.0; NU];
+            us.copy_from_slice(u);
+            let (ja, jb) = self.jacobians(&xs, &us);
+            for i in 0..NX {
+                a[i * NX..(i + 1) * NX].copy_from_slice(&ja[i]);
+                b[i * NU..(i + 1) * NU].copy_from_slice(&jb[i]);
+            }
+            true
         }
     }
 }

@@ -245,18 +245,18 @@ pub mod four_bar {
         }
         /// The state-space right-hand side `ẋ = [q̇, u̇_i]` for the state `x = [q, u_i]`, the dependent speeds solved from the constraints.
         pub fn rhs(&self, x: &[F; NX], u: &[F; NU]) -> [F; NX] {
-            let mut q = [F::zero(); N];
-            q.copy_from_slice(&x[..N]);
-            let s = self.speeds(x);
-            let eom_a = self.accelerations(&q, &s, u);
-            let mut dx = [F::zero(); NX];
-            dx[0] = s[0];
-            dx[1] = s[1];
-            dx[2] = s[2];
-            for (j, &k) in INDEPENDENT.iter().enumerate() {
-                dx[N + j] = eom_a[k];
+            let mut eom_q = [F::zero(); N];
+            eom_q.copy_from_slice(&x[..N]);
+            let eom_s = self.speeds(x);
+            let eom_a = self.accelerations(&eom_q, &eom_s, u);
+            let mut eom_dx = [F::zero(); NX];
+            eom_dx[0] = eom_s[0];
+            eom_dx[1] = eom_s[1];
+            eom_dx[2] = eom_s[2];
+            for (j, &c) in INDEPENDENT.iter().enumerate() {
+                eom_dx[N + j] = eom_a[c];
             }
-            dx
+            eom_dx
         }
         /// The kinetic energy `K`:
         ///
@@ -295,6 +295,162 @@ pub mod four_bar {
             q.copy_from_slice(&x[..N]);
             let s = self.speeds(x);
             self.kinetic_energy(&q, &s) + self.potential_energy(&q)
+        }
+        /// The Jacobians `∂ẋ/∂x` and `∂ẋ/∂u` of [`Self::eom_rhs`] at `(x, u)` (rows by state; exact: the derivatives symbolic, the solves of `[M Aᵀ; A 0]`, of `A_d` and of the dependent speeds numeric).
+        pub fn jacobians(
+            &self,
+            x: &[F; NX],
+            u: &[F; NU],
+        ) -> ([[F; NX]; NX], [[F; NU]; NX]) {
+            const NK: usize = N + NC;
+            const NY: usize = N + N;
+            let mut eom_q = [F::zero(); N];
+            eom_q.copy_from_slice(&x[..N]);
+            let eom_s = self.speeds(x);
+            let (eom_am, _) = self.constraints(&eom_q);
+            let eom_m = self.mass_matrix(&eom_q);
+            let eom_f = self.forcing(&eom_q, &eom_s, u);
+            let eom_g = self.constraint_acceleration(&eom_q, &eom_s);
+            let mut eom_k = [[F::zero(); NK]; NK];
+            let mut eom_z = [[F::zero(); 1]; NK];
+            for i in 0..N {
+                for j in 0..N {
+                    eom_k[i][j] = eom_m[i][j];
+                }
+                for r in 0..NC {
+                    eom_k[i][N + r] = eom_am[r][i];
+                    eom_k[N + r][i] = eom_am[r][i];
+                }
+                eom_z[i][0] = eom_f[i];
+            }
+            for r in 0..NC {
+                eom_z[N + r][0] = eom_g[r];
+            }
+            let eom_kk = eom_k;
+            let _ = lu_solve(&mut eom_k, &mut eom_z);
+            let mut eom_a = [F::zero(); N];
+            for i in 0..N {
+                eom_a[i] = eom_z[i][0];
+            }
+            let mut eom_mu = [F::zero(); NC];
+            for r in 0..NC {
+                eom_mu[r] = eom_z[N + r][0];
+            }
+            let Params { m_1, m_2, m_3, a, b, c, g, .. } = self.params;
+            let [theta_1, theta_2, theta_3] = *(&eom_q);
+            let [dot_theta_1, dot_theta_2, dot_theta_3] = *(&eom_s);
+            let (t0, t1) = theta_1.sin_cos();
+            let (t2, t3) = theta_2.sin_cos();
+            let (t4, t5) = theta_3.sin_cos();
+            let t6 = dot_theta_1 * dot_theta_1;
+            let t7 = theta_1 - theta_2;
+            let (t8, t9) = t7.sin_cos();
+            let t10 = dot_theta_2 * dot_theta_2;
+            let t11 = dot_theta_3 * dot_theta_3;
+            let mut eom_d = [[F::zero(); NY]; NK];
+            eom_d[0][0] = k::<F>(0.5) * a * b * eom_a[1] * m_2 * t8
+                - k::<F>(0.5) * a * b * m_2 * t9 * t10 + a * eom_mu[0] * t1
+                + a * eom_mu[1] * t0 + k::<F>(0.5) * a * g * m_1 * t0 + a * g * m_2 * t0;
+            eom_d[1][0] = k::<F>(0.5) * a * b * eom_a[0] * m_2 * t8
+                + k::<F>(0.5) * a * b * m_2 * t9 * t6;
+            eom_d[2][0] = F::zero();
+            eom_d[3][0] = a * eom_a[0] * t1 - a * t0 * t6;
+            eom_d[4][0] = a * eom_a[0] * t0 + a * t1 * t6;
+            eom_d[0][1] = -k::<F>(0.5) * a * b * eom_a[1] * m_2 * t8
+                + k::<F>(0.5) * a * b * m_2 * t9 * t10;
+            eom_d[1][1] = -k::<F>(0.5) * a * b * eom_a[0] * m_2 * t8
+                - k::<F>(0.5) * a * b * m_2 * t9 * t6 + b * eom_mu[0] * t3
+                + b * eom_mu[1] * t2 + k::<F>(0.5) * b * g * m_2 * t2;
+            eom_d[2][1] = F::zero();
+            eom_d[3][1] = b * eom_a[1] * t3 - b * t2 * t10;
+            eom_d[4][1] = b * eom_a[1] * t2 + b * t3 * t10;
+            eom_d[0][2] = F::zero();
+            eom_d[1][2] = F::zero();
+            eom_d[2][2] = -c * eom_mu[0] * t5 - c * eom_mu[1] * t4
+                + k::<F>(0.5) * c * g * m_3 * t4;
+            eom_d[3][2] = -c * eom_a[2] * t5 + c * t4 * t11;
+            eom_d[4][2] = -c * eom_a[2] * t4 - c * t5 * t11;
+            eom_d[0][3] = F::zero();
+            eom_d[1][3] = a * b * m_2 * t8 * dot_theta_1;
+            eom_d[2][3] = F::zero();
+            eom_d[3][3] = k::<F>(2.0) * a * t1 * dot_theta_1;
+            eom_d[4][3] = k::<F>(2.0) * a * t0 * dot_theta_1;
+            eom_d[0][4] = -(a * b * m_2 * t8 * dot_theta_2);
+            eom_d[1][4] = F::zero();
+            eom_d[2][4] = F::zero();
+            eom_d[3][4] = k::<F>(2.0) * b * t3 * dot_theta_2;
+            eom_d[4][4] = k::<F>(2.0) * b * t2 * dot_theta_2;
+            eom_d[0][5] = F::zero();
+            eom_d[1][5] = F::zero();
+            eom_d[2][5] = F::zero();
+            eom_d[3][5] = -(k::<F>(2.0) * c * t5 * dot_theta_3);
+            eom_d[4][5] = -(k::<F>(2.0) * c * t4 * dot_theta_3);
+            let mut eom_kd = eom_kk;
+            let _ = lu_solve(&mut eom_kd, &mut eom_d);
+            let mut eom_ad = [[F::zero(); NC]; NC];
+            let mut eom_rhs = [[F::zero(); NX]; NC];
+            for r in 0..NC {
+                for (j, &c) in DEPENDENT.iter().enumerate() {
+                    eom_ad[r][j] = eom_am[r][c];
+                }
+                for (j, &c) in INDEPENDENT.iter().enumerate() {
+                    eom_rhs[r][N + j] = -eom_am[r][c];
+                }
+            }
+            eom_rhs[0][0] = -(-(a * t1 * dot_theta_1));
+            eom_rhs[1][0] = -(-(a * t0 * dot_theta_1));
+            eom_rhs[0][1] = -(-(b * t3 * dot_theta_2));
+            eom_rhs[1][1] = -(-(b * t2 * dot_theta_2));
+            eom_rhs[0][2] = -(c * t5 * dot_theta_3);
+            eom_rhs[1][2] = -(c * t4 * dot_theta_3);
+            let _ = lu_solve(&mut eom_ad, &mut eom_rhs);
+            let mut eom_du = [[F::zero(); NX]; N];
+            for (j, &c) in INDEPENDENT.iter().enumerate() {
+                eom_du[c][N + j] = F::one();
+            }
+            for (r, &c) in DEPENDENT.iter().enumerate() {
+                for j in 0..NX {
+                    eom_du[c][j] = eom_rhs[r][j];
+                }
+            }
+            let mut eom_dy = [[F::zero(); NX]; NY];
+            for j in 0..N {
+                eom_dy[j][j] = F::one();
+            }
+            for l in 0..N {
+                for j in 0..NX {
+                    eom_dy[N + l][j] = eom_du[l][j];
+                }
+            }
+            let mut eom_ja = [[F::zero(); NX]; NX];
+            for (jj, &c) in INDEPENDENT.iter().enumerate() {
+                for j in 0..NX {
+                    let mut v = F::zero();
+                    for l in 0..NY {
+                        v = v + eom_d[c][l] * eom_dy[l][j];
+                    }
+                    eom_ja[N + jj][j] = v;
+                }
+            }
+            for i in 0..N {
+                for j in 0..NX {
+                    eom_ja[i][j] = eom_du[i][j];
+                }
+            }
+            let mut eom_pw = [[F::zero(); NU]; NK];
+            eom_pw[0][0] = F::one();
+            eom_pw[1][0] = F::zero();
+            eom_pw[2][0] = F::zero();
+            let mut eom_kw = eom_kk;
+            let _ = lu_solve(&mut eom_kw, &mut eom_pw);
+            let mut eom_jb = [[F::zero(); NU]; NX];
+            for (jj, &c) in INDEPENDENT.iter().enumerate() {
+                for w in 0..NU {
+                    eom_jb[N + jj][w] = eom_pw[c][w];
+                }
+            }
+            let _ = (&eom_a, &eom_mu);
+            (eom_ja, eom_jb)
         }
     }
     /// A constant in the scalar type (exact for `f32` and `f64`; NaN if unrepresentable).
@@ -482,6 +638,25 @@ pub mod four_bar {
             let mut us = [0.0; NU];
             us.copy_from_slice(u);
             dx.copy_from_slice(&FourBar::<f64>::rhs(self, &xs, &us));
+        }
+        fn jacobian(
+            &self,
+            _t: f64,
+            x: &[f64],
+            u: &[f64],
+            a: &mut [f64],
+            b: &mut [f64],
+        ) -> bool {
+            let mut xs = [0.0; NX];
+            xs.copy_from_slice(x);
+            let mut us = [0.0; NU];
+            us.copy_from_slice(u);
+            let (ja, jb) = self.jacobians(&xs, &us);
+            for i in 0..NX {
+                a[i * NX..(i + 1) * NX].copy_from_slice(&ja[i]);
+                b[i * NU..(i + 1) * NU].copy_from_slice(&jb[i]);
+            }
+            true
         }
     }
 }

@@ -281,20 +281,20 @@ pub mod rolling_disc {
         }
         /// The state-space right-hand side `ẋ = [q̇, u̇_i]` for the state `x = [q, u_i]`, the dependent speeds solved from the constraints.
         pub fn rhs(&self, x: &[F; NX], u: &[F; NU]) -> [F; NX] {
-            let mut q = [F::zero(); N];
-            q.copy_from_slice(&x[..N]);
-            let s = self.speeds(x);
-            let eom_a = self.accelerations(&q, &s, u);
-            let mut dx = [F::zero(); NX];
-            dx[0] = s[0];
-            dx[1] = s[1];
-            dx[2] = s[2];
-            dx[3] = s[3];
-            dx[4] = s[4];
-            for (j, &k) in INDEPENDENT.iter().enumerate() {
-                dx[N + j] = eom_a[k];
+            let mut eom_q = [F::zero(); N];
+            eom_q.copy_from_slice(&x[..N]);
+            let eom_s = self.speeds(x);
+            let eom_a = self.accelerations(&eom_q, &eom_s, u);
+            let mut eom_dx = [F::zero(); NX];
+            eom_dx[0] = eom_s[0];
+            eom_dx[1] = eom_s[1];
+            eom_dx[2] = eom_s[2];
+            eom_dx[3] = eom_s[3];
+            eom_dx[4] = eom_s[4];
+            for (j, &c) in INDEPENDENT.iter().enumerate() {
+                eom_dx[N + j] = eom_a[c];
             }
-            dx
+            eom_dx
         }
         /// The kinetic energy `K`:
         ///
@@ -344,6 +344,245 @@ pub mod rolling_disc {
             q.copy_from_slice(&x[..N]);
             let s = self.speeds(x);
             self.kinetic_energy(&q, &s) + self.potential_energy(&q)
+        }
+        /// The Jacobians `∂ẋ/∂x` and `∂ẋ/∂u` of [`Self::eom_rhs`] at `(x, u)` (rows by state; exact: the derivatives symbolic, the solves of `[M Aᵀ; A 0]`, of `A_d` and of the dependent speeds numeric).
+        pub fn jacobians(
+            &self,
+            x: &[F; NX],
+            u: &[F; NU],
+        ) -> ([[F; NX]; NX], [[F; NU]; NX]) {
+            const NK: usize = N + NC;
+            const NY: usize = N + N;
+            let mut eom_q = [F::zero(); N];
+            eom_q.copy_from_slice(&x[..N]);
+            let eom_s = self.speeds(x);
+            let (eom_am, _) = self.constraints(&eom_q);
+            let eom_m = self.mass_matrix(&eom_q);
+            let eom_f = self.forcing(&eom_q, &eom_s, u);
+            let eom_g = self.constraint_acceleration(&eom_q, &eom_s);
+            let mut eom_k = [[F::zero(); NK]; NK];
+            let mut eom_z = [[F::zero(); 1]; NK];
+            for i in 0..N {
+                for j in 0..N {
+                    eom_k[i][j] = eom_m[i][j];
+                }
+                for r in 0..NC {
+                    eom_k[i][N + r] = eom_am[r][i];
+                    eom_k[N + r][i] = eom_am[r][i];
+                }
+                eom_z[i][0] = eom_f[i];
+            }
+            for r in 0..NC {
+                eom_z[N + r][0] = eom_g[r];
+            }
+            let eom_kk = eom_k;
+            let _ = lu_solve(&mut eom_k, &mut eom_z);
+            let mut eom_a = [F::zero(); N];
+            for i in 0..N {
+                eom_a[i] = eom_z[i][0];
+            }
+            let mut eom_mu = [F::zero(); NC];
+            for r in 0..NC {
+                eom_mu[r] = eom_z[N + r][0];
+            }
+            let Params { m, r, g, .. } = self.params;
+            let [_, _, psi, theta, _] = *(&eom_q);
+            let [dot_x, dot_y, dot_psi, dot_theta, dot_phi] = *(&eom_s);
+            let (t0, t1) = psi.sin_cos();
+            let (t2, t3) = theta.sin_cos();
+            let t4 = r * r;
+            let t5 = psi - theta;
+            let (t6, t7) = t5.sin_cos();
+            let t8 = psi + theta;
+            let (t9, t10) = t8.sin_cos();
+            let t11 = dot_psi * dot_psi;
+            let t12 = t3 * t3;
+            let t13 = dot_theta * dot_theta;
+            let t14 = k::<F>(0.5) * m * r * t9 * t11;
+            let t15 = k::<F>(0.5) * m * r * t9 * t13;
+            let t16 = m * r * t9 * dot_psi * dot_theta;
+            let t17 = -(k::<F>(0.5) * m * r * t10 * t11);
+            let t18 = -(m * r * t10 * dot_psi * dot_theta);
+            let t19 = -(k::<F>(0.5) * m * r * t10 * t13);
+            let t20 = -(k::<F>(0.5) * eom_a[2] * m * r * t10);
+            let t21 = -(k::<F>(0.5) * eom_a[3] * m * r * t10);
+            let t22 = -(k::<F>(0.5) * eom_a[2] * m * r * t9);
+            let t23 = -(k::<F>(0.5) * eom_a[3] * m * r * t9);
+            let t24 = -(m * r * t10 * dot_psi);
+            let t25 = -(k::<F>(0.5) * eom_a[0] * m * r * t10);
+            let t26 = k::<F>(0.5) * eom_a[0] * m * r * t7;
+            let t27 = -(k::<F>(0.5) * eom_a[1] * m * r * t9);
+            let t28 = k::<F>(0.5) * eom_a[1] * m * r * t6;
+            let t29 = -(k::<F>(0.5) * eom_a[0] * m * r * t7);
+            let t30 = -(k::<F>(0.5) * eom_a[1] * m * r * t6);
+            let t31 = t0 * dot_psi;
+            let t32 = -(m * r * t10 * dot_theta);
+            let t33 = -(m * r * t9 * dot_psi);
+            let t34 = -(m * r * t9 * dot_theta);
+            let t35 = -(k::<F>(0.5) * m * t4 * t3 * dot_theta);
+            let mut eom_d = [[F::zero(); NY]; NK];
+            eom_d[0][0] = F::zero();
+            eom_d[1][0] = F::zero();
+            eom_d[2][0] = F::zero();
+            eom_d[3][0] = F::zero();
+            eom_d[4][0] = F::zero();
+            eom_d[5][0] = F::zero();
+            eom_d[6][0] = F::zero();
+            eom_d[0][1] = F::zero();
+            eom_d[1][1] = F::zero();
+            eom_d[2][1] = F::zero();
+            eom_d[3][1] = F::zero();
+            eom_d[4][1] = F::zero();
+            eom_d[5][1] = F::zero();
+            eom_d[6][1] = F::zero();
+            eom_d[0][2] = t20 + k::<F>(0.5) * eom_a[2] * m * r * t7 + t21
+                - k::<F>(0.5) * eom_a[3] * m * r * t7 + eom_mu[0] * t0 + eom_mu[1] * t1
+                + t14 + t16 + t15 - k::<F>(0.5) * m * r * t6 * t11
+                + m * r * t6 * dot_psi * dot_theta - k::<F>(0.5) * m * r * t6 * t13;
+            eom_d[1][2] = t22 + k::<F>(0.5) * eom_a[2] * m * r * t6 + t23
+                - k::<F>(0.5) * eom_a[3] * m * r * t6 - eom_mu[0] * t1 + eom_mu[1] * t0
+                + t17 + t18 + t19 + k::<F>(0.5) * m * r * t7 * t11
+                - m * r * t7 * dot_psi * dot_theta + k::<F>(0.5) * m * r * t7 * t13;
+            eom_d[2][2] = t25 + t26 + t27 + t28;
+            eom_d[3][2] = t25 + t29 + t27 + t30;
+            eom_d[4][2] = F::zero();
+            eom_d[5][2] = eom_a[0] * t0 - eom_a[1] * t1 + t1 * dot_psi * dot_x
+                + t0 * dot_psi * dot_y;
+            eom_d[6][2] = eom_a[0] * t1 + eom_a[1] * t0 + t1 * dot_psi * dot_y
+                - t0 * dot_psi * dot_x;
+            eom_d[0][3] = t20 - k::<F>(0.5) * eom_a[2] * m * r * t7 + t21
+                + k::<F>(0.5) * eom_a[3] * m * r * t7 + t14 + t16 + t15
+                + k::<F>(0.5) * m * r * t6 * t11 - m * r * t6 * dot_psi * dot_theta
+                + k::<F>(0.5) * m * r * t6 * t13;
+            eom_d[1][3] = t22 - k::<F>(0.5) * eom_a[2] * m * r * t6 + t23
+                + k::<F>(0.5) * eom_a[3] * m * r * t6 + t17 + t18 + t19
+                - k::<F>(0.5) * m * r * t7 * t11 + m * r * t7 * dot_psi * dot_theta
+                - k::<F>(0.5) * m * r * t7 * t13;
+            eom_d[2][3] = t25 + t29 + t27 + t30
+                - k::<F>(2.5) * eom_a[2] * m * t4 * t3 * t2
+                - k::<F>(0.5) * eom_a[4] * m * t4 * t3
+                - k::<F>(5.0) * m * t4 * t12 * dot_psi * dot_theta
+                + k::<F>(0.5) * m * t4 * t2 * dot_phi * dot_theta
+                + k::<F>(2.5) * m * t4 * dot_psi * dot_theta;
+            eom_d[3][3] = t25 + t26 + t27 + t28 + g * m * r * t3
+                + k::<F>(2.5) * m * t4 * t12 * t11
+                - k::<F>(0.5) * m * t4 * t2 * dot_phi * dot_psi
+                - k::<F>(1.25) * m * t4 * t11;
+            eom_d[4][3] = -k::<F>(0.5) * eom_a[2] * m * t4 * t3
+                + k::<F>(0.5) * m * t4 * t2 * dot_psi * dot_theta;
+            eom_d[5][3] = F::zero();
+            eom_d[6][3] = F::zero();
+            eom_d[0][4] = F::zero();
+            eom_d[1][4] = F::zero();
+            eom_d[2][4] = F::zero();
+            eom_d[3][4] = F::zero();
+            eom_d[4][4] = F::zero();
+            eom_d[5][4] = F::zero();
+            eom_d[6][4] = F::zero();
+            eom_d[0][5] = F::zero();
+            eom_d[1][5] = F::zero();
+            eom_d[2][5] = F::zero();
+            eom_d[3][5] = F::zero();
+            eom_d[4][5] = F::zero();
+            eom_d[5][5] = t31;
+            eom_d[6][5] = t1 * dot_psi;
+            eom_d[0][6] = F::zero();
+            eom_d[1][6] = F::zero();
+            eom_d[2][6] = F::zero();
+            eom_d[3][6] = F::zero();
+            eom_d[4][6] = F::zero();
+            eom_d[5][6] = -(t1 * dot_psi);
+            eom_d[6][6] = t31;
+            eom_d[0][7] = t24 + t32 + m * r * t7 * dot_psi - m * r * t7 * dot_theta;
+            eom_d[1][7] = t33 + t34 + m * r * t6 * dot_psi - m * r * t6 * dot_theta;
+            eom_d[2][7] = -(k::<F>(2.5) * m * t4 * t3 * t2 * dot_theta);
+            eom_d[3][7] = k::<F>(2.5) * m * t4 * t3 * t2 * dot_psi
+                + k::<F>(0.5) * m * t4 * t3 * dot_phi;
+            eom_d[4][7] = t35;
+            eom_d[5][7] = -t1 * dot_y + t0 * dot_x;
+            eom_d[6][7] = t1 * dot_x + t0 * dot_y;
+            eom_d[0][8] = t24 + t32 - m * r * t7 * dot_psi + m * r * t7 * dot_theta;
+            eom_d[1][8] = t33 + t34 - m * r * t6 * dot_psi + m * r * t6 * dot_theta;
+            eom_d[2][8] = -k::<F>(2.5) * m * t4 * t3 * t2 * dot_psi
+                - k::<F>(0.5) * m * t4 * t3 * dot_phi;
+            eom_d[3][8] = F::zero();
+            eom_d[4][8] = -(k::<F>(0.5) * m * t4 * t3 * dot_psi);
+            eom_d[5][8] = F::zero();
+            eom_d[6][8] = F::zero();
+            eom_d[0][9] = F::zero();
+            eom_d[1][9] = F::zero();
+            eom_d[2][9] = t35;
+            eom_d[3][9] = k::<F>(0.5) * m * t4 * t3 * dot_psi;
+            eom_d[4][9] = F::zero();
+            eom_d[5][9] = F::zero();
+            eom_d[6][9] = F::zero();
+            let mut eom_kd = eom_kk;
+            let _ = lu_solve(&mut eom_kd, &mut eom_d);
+            let mut eom_ad = [[F::zero(); NC]; NC];
+            let mut eom_rhs = [[F::zero(); NX]; NC];
+            for r in 0..NC {
+                for (j, &c) in DEPENDENT.iter().enumerate() {
+                    eom_ad[r][j] = eom_am[r][c];
+                }
+                for (j, &c) in INDEPENDENT.iter().enumerate() {
+                    eom_rhs[r][N + j] = -eom_am[r][c];
+                }
+            }
+            eom_rhs[0][0] = -(F::zero());
+            eom_rhs[1][0] = -(F::zero());
+            eom_rhs[0][1] = -(F::zero());
+            eom_rhs[1][1] = -(F::zero());
+            eom_rhs[0][2] = -(t1 * dot_y - t0 * dot_x);
+            eom_rhs[1][2] = -(-t1 * dot_x - t0 * dot_y);
+            eom_rhs[0][3] = -(F::zero());
+            eom_rhs[1][3] = -(F::zero());
+            eom_rhs[0][4] = -(F::zero());
+            eom_rhs[1][4] = -(F::zero());
+            let _ = lu_solve(&mut eom_ad, &mut eom_rhs);
+            let mut eom_du = [[F::zero(); NX]; N];
+            for (j, &c) in INDEPENDENT.iter().enumerate() {
+                eom_du[c][N + j] = F::one();
+            }
+            for (r, &c) in DEPENDENT.iter().enumerate() {
+                for j in 0..NX {
+                    eom_du[c][j] = eom_rhs[r][j];
+                }
+            }
+            let mut eom_dy = [[F::zero(); NX]; NY];
+            for j in 0..N {
+                eom_dy[j][j] = F::one();
+            }
+            for l in 0..N {
+                for j in 0..NX {
+                    eom_dy[N + l][j] = eom_du[l][j];
+                }
+            }
+            let mut eom_ja = [[F::zero(); NX]; NX];
+            for (jj, &c) in INDEPENDENT.iter().enumerate() {
+                for j in 0..NX {
+                    let mut v = F::zero();
+                    for l in 0..NY {
+                        v = v + eom_d[c][l] * eom_dy[l][j];
+                    }
+                    eom_ja[N + jj][j] = v;
+                }
+            }
+            for i in 0..N {
+                for j in 0..NX {
+                    eom_ja[i][j] = eom_du[i][j];
+                }
+            }
+            let mut eom_pw = [[F::zero(); NU]; NK];
+            let mut eom_kw = eom_kk;
+            let _ = lu_solve(&mut eom_kw, &mut eom_pw);
+            let mut eom_jb = [[F::zero(); NU]; NX];
+            for (jj, &c) in INDEPENDENT.iter().enumerate() {
+                for w in 0..NU {
+                    eom_jb[N + jj][w] = eom_pw[c][w];
+                }
+            }
+            let _ = (&eom_a, &eom_mu);
+            (eom_ja, eom_jb)
         }
     }
     /// A constant in the scalar type (exact for `f32` and `f64`; NaN if unrepresentable).
@@ -531,6 +770,25 @@ pub mod rolling_disc {
             let mut us = [0.0; NU];
             us.copy_from_slice(u);
             dx.copy_from_slice(&RollingDisc::<f64>::rhs(self, &xs, &us));
+        }
+        fn jacobian(
+            &self,
+            _t: f64,
+            x: &[f64],
+            u: &[f64],
+            a: &mut [f64],
+            b: &mut [f64],
+        ) -> bool {
+            let mut xs = [0.0; NX];
+            xs.copy_from_slice(x);
+            let mut us = [0.0; NU];
+            us.copy_from_slice(u);
+            let (ja, jb) = self.jacobians(&xs, &us);
+            for i in 0..NX {
+                a[i * NX..(i + 1) * NX].copy_from_slice(&ja[i]);
+                b[i * NU..(i + 1) * NU].copy_from_slice(&jb[i]);
+            }
+            true
         }
     }
 }
