@@ -71,6 +71,11 @@ pub struct Prepared {
     pub linearization: Linearization,
     /// `x = 0, phi = 0, …, T = 0`.
     pub described: String,
+    /// The coordinates left out of the state, and why (a constrained model's: those its
+    /// equations do not depend on, and a closed loop's dependent ones); empty otherwise.
+    pub dropped: Vec<(String, &'static str)>,
+    /// Whether the point is a steady motion: a dropped coordinate moves there.
+    pub steady: bool,
     /// The model file.
     pub path: PathBuf,
 }
@@ -214,6 +219,8 @@ pub fn prepare(path: &Path, args: &PointArgs) -> Result<Prepared, Failure> {
         )));
     }
     Ok(Prepared {
+        dropped: Vec::new(),
+        steady: false,
         eq,
         jacobians: Some(jacobians),
         linearization,
@@ -337,17 +344,25 @@ fn numeric_output(p: &Prepared, format: Format) -> Result<String, Failure> {
     let ctrb = sys.controllability();
     let eigen = sys.eigenvalues();
     Ok(match format {
-        Format::Json => json_text(&json!({
-            "model": p.eq.system.name,
-            "at": p.described,
-            "state": sys.state_names,
-            "inputs": sys.input_names,
-            "A": numbers(&sys.a),
-            "B": numbers(&sys.b),
-            "eigenvalues": poles_json(&eigen),
-            "controllable": ctrb.is_controllable(),
-            "controllability_rank": ctrb.rank,
-        }))?,
+        Format::Json => {
+            let mut v = json!({
+                "model": p.eq.system.name,
+                "at": p.described,
+                "state": sys.state_names,
+                "inputs": sys.input_names,
+                "A": numbers(&sys.a),
+                "B": numbers(&sys.b),
+                "eigenvalues": poles_json(&eigen),
+                "controllable": ctrb.is_controllable(),
+                "controllability_rank": ctrb.rank,
+            });
+            if !p.dropped.is_empty() {
+                let dropped: Vec<_> =
+                    p.dropped.iter().map(|(n, why)| json!({ "name": n, "why": why })).collect();
+                v["dropped"] = json!(dropped);
+            }
+            json_text(&v)?
+        }
         Format::Text => {
             let mut s = header(p);
             s.push_str(&format!("\nA =\n{}", matrix_text(&sys.a, "  ")));
@@ -372,20 +387,26 @@ fn numeric_output(p: &Prepared, format: Format) -> Result<String, Failure> {
 
 fn header(p: &Prepared) -> String {
     let sys = p.system();
-    let kind = if p.jacobians.is_none() {
+    let kind = if p.steady {
+        "a steady motion to rounding; A and B by central differences of the constrained motion"
+    } else if p.jacobians.is_none() {
         "an equilibrium to rounding; A and B by central differences of the constrained motion"
     } else if p.linearization.exact_equilibrium {
         "an equilibrium, exactly"
     } else {
         "an equilibrium to rounding"
     };
-    format!(
+    let mut out = format!(
         "{} linearized at {} ({kind})\nstate x = [{}], input u = [{}]; δẋ = A δx + B δu\n",
         p.eq.system.name,
         p.described,
         sys.state_names.join(", "),
         sys.input_names.join(", ")
-    )
+    );
+    for (name, why) in &p.dropped {
+        out.push_str(&format!("dropped {name}: {why}\n"));
+    }
+    out
 }
 
 fn latex_header(p: &Prepared) -> String {

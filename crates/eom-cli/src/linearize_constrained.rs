@@ -109,25 +109,132 @@ pub fn prepare(path: &Path, args: &PointArgs, mut eq: Equations) -> Result<Prepa
         )
         .collect::<Vec<_>>()
         .join(", ");
-    let system = LinearSystem::linearize(&tape, &x, &u)
-        .map_err(|e| Failure::Run(format!("{shown}: {e}")))?;
+    // The state kept: a closed loop's dependent coordinates follow from the others on the
+    // loop (each evaluation solves them again), and the coordinates the equations do not
+    // depend on (a position on the plane, a heading, a wheel's angle) are left out, so
+    // that a steady motion along them is a point of the states that remain.
+    let dependent = tape.dependent_coordinates().to_vec();
+    let mut dropped: Vec<(String, &'static str)> = dependent
+        .iter()
+        .map(|&k| {
+            (state_names[k].clone(), "a closed loop's dependent coordinate, solved from the others")
+        })
+        .collect();
+    let mut kept: Vec<usize> = (0..x.len()).filter(|k| !dependent.contains(k)).collect();
+    let reduced = Reduced { tape: &tape, x0: x.clone(), kept: kept.clone() };
+    let (a, _) = reduced.jacobians(&u);
+    let largest = a.iter().flatten().fold(1.0_f64, |m, v| m.max(v.abs()));
+    // The largest set of coordinates that no rate outside it depends on: start from all
+    // of them, and put back each one a rate outside the set depends on, until none is.
+    let mut out: Vec<bool> = kept.iter().map(|&k| k < n).collect();
+    loop {
+        let back = (0..kept.len()).find(|&j| {
+            out[j] && (0..kept.len()).any(|i| !out[i] && a[i][j].abs() > 1e-7 * largest)
+        });
+        match back {
+            Some(j) => out[j] = false,
+            None => break,
+        }
+    }
+    let ignorable: Vec<usize> = (0..kept.len()).filter(|&j| out[j]).map(|j| kept[j]).collect();
+    dropped.extend(
+        ignorable.iter().map(|&k| (state_names[k].clone(), "the equations do not depend on it")),
+    );
+    kept.retain(|k| !ignorable.contains(k));
+    let reduced = Reduced { tape: &tape, x0: x.clone(), kept: kept.clone() };
+    let (a, b) = reduced.jacobians(&u);
+    let names: Vec<String> = kept.iter().map(|&k| state_names[k].clone()).collect();
+    let to_matrix = |m: &[Vec<f64>], cols: usize| {
+        eom_control::nalgebra::DMatrix::from_fn(m.len(), cols, |i, j| m[i][j])
+    };
+    let system = LinearSystem::new(
+        to_matrix(&a, kept.len()),
+        to_matrix(&b, u.len()),
+        names.clone(),
+        input_names.clone(),
+    )
+    .map_err(|e| Failure::Run(format!("{shown}: {e}")))?;
     let mut rhs = vec![0.0; x.len()];
     tape.rhs(0.0, &x, &u, &mut rhs);
     let largest = system.a.iter().chain(system.b.iter()).fold(1.0_f64, |m, v| m.max(v.abs()));
+    let coordinates = kept.iter().filter(|&&k| k < n).count();
     let linearization = Linearization {
-        rate_names: state_names.iter().enumerate().map(|(k, s)| rate_name(s, k < n)).collect(),
-        coordinates: n,
-        rhs,
+        rate_names: kept.iter().map(|&k| rate_name(&state_names[k], k < n)).collect(),
+        coordinates,
+        rhs: kept.iter().map(|&k| rhs[k]).collect(),
         tolerance: 1e-9 * largest,
         exact_equilibrium: false,
         system,
     };
     if let Err(e) = linearization.check_equilibrium(&described) {
         return Err(Failure::Run(format!(
-            "{shown}: {e}\nhelp: a linearization for control needs an equilibrium, ẋ = 0; with \
-             constraints, give every coordinate in --at (the closed loop's dependent ones are \
-             solved from them)"
+            "{shown}: {e}\nhelp: a linearization for control needs an equilibrium or a steady \
+             motion, ẋ = 0 for the states that remain once the coordinates the equations do \
+             not depend on are left out; with constraints, give every coordinate in --at (the \
+             closed loop's dependent ones are solved from them)"
         )));
     }
-    Ok(Prepared { eq, jacobians: None, linearization, described, path: path.to_path_buf() })
+    let steady = ignorable.iter().any(|&k| rhs[k].abs() > linearization.tolerance);
+    Ok(Prepared {
+        eq,
+        jacobians: None,
+        linearization,
+        described,
+        dropped,
+        steady,
+        path: path.to_path_buf(),
+    })
+}
+
+/// The rates of the kept states as a function of the kept states, the others as at `x0`
+/// and a closed loop's dependent coordinates solved again at every evaluation.
+struct Reduced<'a> {
+    tape: &'a TapeModel,
+    x0: Vec<f64>,
+    kept: Vec<usize>,
+}
+
+impl Reduced<'_> {
+    fn rates(&self, xr: &[f64], u: &[f64]) -> Vec<f64> {
+        let mut x = self.x0.clone();
+        for (&k, &v) in self.kept.iter().zip(xr) {
+            x[k] = v;
+        }
+        if self.tape.complete_configuration(&mut x).is_err() {
+            return vec![f64::NAN; self.kept.len()];
+        }
+        let mut dx = vec![0.0; x.len()];
+        self.tape.rhs(0.0, &x, u, &mut dx);
+        self.kept.iter().map(|&k| dx[k]).collect()
+    }
+
+    /// `∂ẋ/∂x` and `∂ẋ/∂u` of the kept states by central differences, row-major.
+    fn jacobians(&self, u: &[f64]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let xr: Vec<f64> = self.kept.iter().map(|&k| self.x0[k]).collect();
+        let m = xr.len();
+        let mut a = vec![vec![0.0; m]; m];
+        let mut b = vec![vec![0.0; u.len()]; m];
+        let step = |v: f64| 1e-6 * v.abs().max(1.0);
+        for j in 0..m {
+            let h = step(xr[j]);
+            let (mut p, mut q) = (xr.clone(), xr.clone());
+            p[j] += h;
+            q[j] -= h;
+            let (fp, fq) = (self.rates(&p, u), self.rates(&q, u));
+            for i in 0..m {
+                a[i][j] = (fp[i] - fq[i]) / (2.0 * h);
+            }
+        }
+        for w in 0..u.len() {
+            let h = step(u[w]);
+            let (mut p, mut q) = (u.to_vec(), u.to_vec());
+            p[w] += h;
+            q[w] -= h;
+            let (fp, fq) = (self.rates(&xr, &p), self.rates(&xr, &q));
+            for i in 0..m {
+                b[i][w] = (fp[i] - fq[i]) / (2.0 * h);
+            }
+        }
+        (a, b)
+    }
 }

@@ -214,3 +214,63 @@ fn control_study_matched_loops_stay_up_and_settle() {
     assert_eq!(wrong["linear_stable"], false, "{wrong}");
     assert_eq!(wrong["stays_up"], false, "{wrong}");
 }
+
+/// The largest real part of the eigenvalues of `eom linearize --format json`.
+fn growth(args: &[&str]) -> (f64, serde_json::Value) {
+    let v = json(&eom(args));
+    let g = v["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p[0].as_f64().unwrap())
+        .fold(f64::NEG_INFINITY, f64::max);
+    (g, v)
+}
+
+/// A disc rolling upright is a steady motion: linearized there, with the coordinates its
+/// equations do not depend on left out (x, y, heading, spin angle), its lean is stable
+/// above the critical spin `sqrt(g/(3r))` of a thin disc and unstable below; the threshold
+/// found by bisection is the closed form's.
+#[test]
+fn a_rolling_disc_is_stable_above_its_critical_spin() {
+    let at = |w: f64| format!("phi_dot={w}");
+    let run = |w: f64| {
+        growth(&["linearize", "models/rolling_disc.toml", "--at", &at(w), "--format", "json"])
+    };
+    let (fast, v) = run(10.0);
+    assert!(fast < 1e-6, "rolling fast grows at {fast}");
+    assert_eq!(v["state"], serde_json::json!(["theta", "psi_dot", "theta_dot", "phi_dot"]));
+    let dropped: Vec<&str> =
+        v["dropped"].as_array().unwrap().iter().map(|d| d["name"].as_str().unwrap()).collect();
+    assert_eq!(dropped, ["x", "y", "psi", "phi"]);
+    assert!(run(1.0).0 > 0.5, "rolling slowly does not fall");
+    let (mut lo, mut hi) = (1.0, 10.0);
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if run(mid).0 > 1e-4 { lo = mid } else { hi = mid }
+    }
+    let critical = (9.81_f64 / (3.0 * 0.3)).sqrt();
+    assert!((hi - critical).abs() < 1e-3, "threshold {hi} against {critical}");
+}
+
+/// The robot balanced upright: `lqr` designs a stabilizing gain on the states that remain
+/// (its position, heading and wheel angles left out); the four-bar linearized on its loop
+/// has the one mode of its closed form.
+#[test]
+fn constrained_models_are_designed_for_on_the_states_that_remain() {
+    let v = json(&eom(&["lqr", "models/two_wheeled_robot.toml", "--format", "json"]));
+    let poles = v["poles"].as_array().expect("closed-loop poles");
+    assert!(poles.iter().all(|p| p[0].as_f64().unwrap() < 0.0), "{poles:?}");
+    let (_, v) = growth(&[
+        "linearize",
+        "models/four_bar.toml",
+        "--at",
+        "theta_1=-1.5707963267948966,theta_3=-1.5",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["state"], serde_json::json!(["theta_1", "theta_1_dot"]));
+    let omega = ((0.25 + 0.25 + 1.0) * 9.81 * 0.3 / (0.5 * 0.09 / 3.0 * 2.0 + 0.09_f64)).sqrt();
+    let im = v["eigenvalues"][0][1].as_f64().unwrap().abs();
+    assert!((im - omega).abs() < 1e-6 * omega, "{im} against {omega}");
+}

@@ -358,6 +358,12 @@ impl TapeModel {
         Some(Singular { speed: self.names[self.n + speed].clone(), finite })
     }
 
+    /// The coordinates a closed loop's configuration constraints are solved for, as indices
+    /// into the coordinates (none without them).
+    pub fn dependent_coordinates(&self) -> &[usize] {
+        self.configuration.as_ref().map_or(&[], |c| &c.dependent)
+    }
+
     /// The names of the constraint rows, in the order of [`TapeModel::multipliers`]'s `λ`
     /// (none without constraints).
     pub fn constraint_names(&self) -> &[String] {
