@@ -45,9 +45,13 @@ fn rate_name(state: &str, coordinate: bool) -> String {
     }
 }
 
-/// [`crate::linearize::prepare`] for a constrained model (`eq` derived, `--set` not yet
-/// applied).
-pub fn prepare(path: &Path, args: &PointArgs, mut eq: Equations) -> Result<Prepared, Failure> {
+/// The operating point of `args` for the constrained `eq` (`--set` applied to it): the
+/// tape, the state with a closed loop's dependent coordinates solved, and the inputs.
+fn point(
+    path: &Path,
+    args: &PointArgs,
+    eq: &mut Equations,
+) -> Result<(TapeModel, Vec<f64>, Vec<f64>), Failure> {
     let shown = path.display();
     let parameter_names: Vec<String> =
         eq.system.parameters.iter().map(|p| p.quantity.name.clone()).collect();
@@ -61,7 +65,7 @@ pub fn prepare(path: &Path, args: &PointArgs, mut eq: Equations) -> Result<Prepa
             .ok_or_else(|| unknown("--set", "parameter", &name, &parameter_names))?;
         p.value = value;
     }
-    let tape = TapeModel::new(&eq).map_err(|e| Failure::Other(e.into()))?;
+    let tape = TapeModel::new(eq).map_err(|e| Failure::Other(e.into()))?;
     let input_names = tape.input_names();
     let mut u = vec![0.0; input_names.len()];
     for a in &args.inputs {
@@ -99,6 +103,16 @@ pub fn prepare(path: &Path, args: &PointArgs, mut eq: Equations) -> Result<Prepa
              (a configuration where the mechanism locks or a wheel lies flat)"
         )));
     }
+    Ok((tape, x, u))
+}
+
+/// [`crate::linearize::prepare`] for a constrained model (`eq` derived, `--set` not yet
+/// applied).
+pub fn prepare(path: &Path, args: &PointArgs, mut eq: Equations) -> Result<Prepared, Failure> {
+    let shown = path.display();
+    let (tape, x, u) = point(path, args, &mut eq)?;
+    let (state_names, input_names) = (tape.state_names(), tape.input_names());
+
     let n = tape.dof();
     let described = state_names
         .iter()

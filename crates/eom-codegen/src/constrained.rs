@@ -428,7 +428,7 @@ impl Module<'_> {
         let mut em = Emitter::new(&self.ex, p.leaves.clone(), &self.prefix);
         let cols = em.emit(&p.columns);
         let rows_q = em.emit(&p.rows_q);
-        let eom_kin = em.emit(&p.kinematic);
+        let kin = em.emit(&p.kinematic);
         let inputs = em.emit(&p.inputs);
         let mut roots: Vec<Id> = p.columns.clone();
         roots.extend(&p.rows_q);
@@ -439,35 +439,9 @@ impl Module<'_> {
         let out = &mut self.out;
         doc(
             out,
-            "The Jacobians `∂ẋ/∂x` and `∂ẋ/∂u` of [`Self::eom_rhs`] at `(x, u)` (rows by state; exact: the derivatives symbolic, the solves of `[M Aᵀ; A 0]`, of `A_d` and of the dependent speeds numeric).",
+            "The Jacobians `∂ẋ/∂x` and `∂ẋ/∂u` of [`Self::rhs`] at `(x, u)` (rows by state; exact: the derivatives symbolic, the solves of `[M Aᵀ; A 0]`, of `A_d` and of the dependent speeds numeric).",
         );
-        let _ = writeln!(
-            out,
-            "pub fn jacobians(&self, x: &[F; NX], u: &[F; NU]) -> ([[F; NX]; NX], [[F; NU]; NX]) {{
-const NK: usize = {sn} + NC;
-const NY: usize = N + {sn};
-let mut eom_q = [F::zero(); N];
-eom_q.copy_from_slice(&x[..N]);
-let eom_s = self.speeds(x);
-let (eom_am, _) = self.constraints(&eom_q);
-let eom_m = self.mass_matrix(&eom_q);
-let eom_f = self.forcing(&eom_q, &eom_s, u);
-let eom_g = self.constraint_acceleration(&eom_q, &eom_s);
-let mut eom_k = [[F::zero(); NK]; NK];
-let mut eom_z = [[F::zero(); 1]; NK];
-for i in 0..{sn} {{
-    for j in 0..{sn} {{ eom_k[i][j] = eom_m[i][j]; }}
-    for r in 0..NC {{ eom_k[i][{sn} + r] = eom_am[r][i]; eom_k[{sn} + r][i] = eom_am[r][i]; }}
-    eom_z[i][0] = eom_f[i];
-}}
-for r in 0..NC {{ eom_z[{sn} + r][0] = eom_g[r]; }}
-let eom_kk = eom_k;
-let _ = lu_solve(&mut eom_k, &mut eom_z);
-let mut eom_a = [F::zero(); {sn}];
-for i in 0..{sn} {{ eom_a[i] = eom_z[i][0]; }}
-let mut eom_mu = [F::zero(); NC];
-for r in 0..NC {{ eom_mu[r] = eom_z[{sn} + r][0]; }}"
-        );
+        out.push_str(&kkt_prelude(sn));
         out.push_str(&bindings(
             eq,
             &p.leaves,
@@ -499,25 +473,7 @@ for r in 0..NC {{
         for (e, code) in rows_q.iter().enumerate() {
             let _ = writeln!(out, "eom_rhs[{}][{}] = -({code});", e % nc, e / nc);
         }
-        let _ = writeln!(
-            out,
-            "let _ = lu_solve(&mut eom_ad, &mut eom_rhs);
-let mut eom_du = [[F::zero(); NX]; {sn}];
-for (j, &c) in INDEPENDENT.iter().enumerate() {{ eom_du[c][N + j] = F::one(); }}
-for (r, &c) in DEPENDENT.iter().enumerate() {{ for j in 0..NX {{ eom_du[c][j] = eom_rhs[r][j]; }} }}
-// The total derivative of y = [q, s] by x, then of the rates.
-let mut eom_dy = [[F::zero(); NX]; NY];
-for j in 0..N {{ eom_dy[j][j] = F::one(); }}
-for l in 0..{sn} {{ for j in 0..NX {{ eom_dy[N + l][j] = eom_du[l][j]; }} }}
-let mut eom_ja = [[F::zero(); NX]; NX];
-for (jj, &c) in INDEPENDENT.iter().enumerate() {{
-    for j in 0..NX {{
-        let mut v = F::zero();
-        for l in 0..NY {{ v = v + eom_d[c][l] * eom_dy[l][j]; }}
-        eom_ja[N + jj][j] = v;
-    }}
-}}"
-        );
+        out.push_str(&chain_text(sn));
         if self.lay.identity {
             let _ = writeln!(
                 out,
@@ -526,7 +482,7 @@ for (jj, &c) in INDEPENDENT.iter().enumerate() {{
         } else {
             let _ = writeln!(out, "let mut eom_kin = [[F::zero(); NY]; N];");
             let ny = eq.dof() + ns;
-            for (e, code) in eom_kin.iter().enumerate() {
+            for (e, code) in kin.iter().enumerate() {
                 let _ = writeln!(out, "eom_kin[{}][{}] = {code};", e / ny, e % ny);
             }
             let _ = writeln!(
@@ -550,4 +506,65 @@ let _ = (&eom_a, &eom_mu);
 }}"
         );
     }
+}
+
+/// The start of `jacobians`: the state's speeds, `M`, `F`, `A` and `g` there, and
+/// `[M Aᵀ; A 0] [a; μ] = [F; g]` solved (`eom_kk` keeps the matrix).
+fn kkt_prelude(sn: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "pub fn jacobians(&self, x: &[F; NX], u: &[F; NU]) -> ([[F; NX]; NX], [[F; NU]; NX]) {{
+const NK: usize = {sn} + NC;
+const NY: usize = N + {sn};
+let mut eom_q = [F::zero(); N];
+eom_q.copy_from_slice(&x[..N]);
+let eom_s = self.speeds(x);
+let (eom_am, _) = self.constraints(&eom_q);
+let eom_m = self.mass_matrix(&eom_q);
+let eom_f = self.forcing(&eom_q, &eom_s, u);
+let eom_g = self.constraint_acceleration(&eom_q, &eom_s);
+let mut eom_k = [[F::zero(); NK]; NK];
+let mut eom_z = [[F::zero(); 1]; NK];
+for i in 0..{sn} {{
+    for j in 0..{sn} {{ eom_k[i][j] = eom_m[i][j]; }}
+    for r in 0..NC {{ eom_k[i][{sn} + r] = eom_am[r][i]; eom_k[{sn} + r][i] = eom_am[r][i]; }}
+    eom_z[i][0] = eom_f[i];
+}}
+for r in 0..NC {{ eom_z[{sn} + r][0] = eom_g[r]; }}
+let eom_kk = eom_k;
+let _ = lu_solve(&mut eom_k, &mut eom_z);
+let mut eom_a = [F::zero(); {sn}];
+for i in 0..{sn} {{ eom_a[i] = eom_z[i][0]; }}
+let mut eom_mu = [F::zero(); NC];
+for r in 0..NC {{ eom_mu[r] = eom_z[{sn} + r][0]; }}"
+    );
+    out
+}
+
+/// The middle of `jacobians`: the speeds' derivatives by the state (`C`, and
+/// `−A_d⁻¹ ∂e/∂q` already in `eom_rhs`), and the rates' rows of the independent speeds from
+/// `∂z/∂y` (`eom_d`).
+fn chain_text(sn: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "let _ = lu_solve(&mut eom_ad, &mut eom_rhs);
+let mut eom_du = [[F::zero(); NX]; {sn}];
+for (j, &c) in INDEPENDENT.iter().enumerate() {{ eom_du[c][N + j] = F::one(); }}
+for (r, &c) in DEPENDENT.iter().enumerate() {{ for j in 0..NX {{ eom_du[c][j] = eom_rhs[r][j]; }} }}
+// The total derivative of y = [q, s] by x, then of the rates.
+let mut eom_dy = [[F::zero(); NX]; NY];
+for j in 0..N {{ eom_dy[j][j] = F::one(); }}
+for l in 0..{sn} {{ for j in 0..NX {{ eom_dy[N + l][j] = eom_du[l][j]; }} }}
+let mut eom_ja = [[F::zero(); NX]; NX];
+for (jj, &c) in INDEPENDENT.iter().enumerate() {{
+    for j in 0..NX {{
+        let mut v = F::zero();
+        for l in 0..NY {{ v = v + eom_d[c][l] * eom_dy[l][j]; }}
+        eom_ja[N + jj][j] = v;
+    }}
+}}"
+    );
+    out
 }

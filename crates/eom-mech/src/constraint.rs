@@ -187,11 +187,67 @@ pub(crate) fn constraints(
     if !system.has_constraints() {
         return Ok(None);
     }
+    let (mut rows, wheels, configuration) = gather_rows(ex, system)?;
+    for r in &mut rows {
+        r.expression = match change {
+            Some(change) => change.of(ex, r.expression),
+            None => form.of(ex, r.expression),
+        };
+    }
+    let speeds = state.speeds.clone();
+    let matrix = linear_in_speeds(ex, &rows, &speeds, form)?;
+    let numeric = Numeric::new(system, &state.coordinates);
+    let values = numeric.matrix(ex, &matrix)?;
+    let (kept, dropped) = independent_rows(&values);
+    let redundant: Vec<ConstraintRow> = dropped.iter().map(|&i| rows[i].clone()).collect();
+    let rows: Vec<ConstraintRow> = kept.iter().map(|&i| rows[i].clone()).collect();
+    let matrix: Vec<Vec<Id>> = kept.iter().map(|&i| matrix[i].clone()).collect();
+    let values: Vec<Vec<f64>> = kept.iter().map(|&i| values[i].clone()).collect();
+    if rows.len() >= speeds.len() {
+        return Err(MechError::Constraint {
+            of: None,
+            what: format!(
+                "{} independent velocity constraints leave none of the {} speeds free",
+                rows.len(),
+                speeds.len()
+            ),
+            hint: "a system needs at least one speed more than independent constraints".into(),
+        });
+    }
+    let implied: Vec<&str> = redundant.iter().map(|r| r.name.as_str()).collect();
+    let (dependent, chosen) = dependent_speeds(ex, system, &speeds, &values, &implied)?;
+    let (rhs, acceleration) = rhs_and_rates(ex, &rows, state, form);
+    let configuration: Vec<(String, Id)> = configuration
+        .into_iter()
+        .filter(|c| rows.iter().any(|r| r.origin == RowOrigin::Configuration && r.name == c.0))
+        .map(|(name, f)| (name, form.of(ex, f)))
+        .collect();
+    let dependent_coordinates =
+        dependent_coordinates(ex, state, &dependent, &configuration, &numeric)?;
+    Ok(Some(Constraints {
+        rows,
+        redundant,
+        dependent,
+        chosen,
+        matrix,
+        rhs,
+        acceleration,
+        wheels,
+        configuration,
+        dependent_coordinates,
+    }))
+}
+
+/// Every row in the coordinates' rates: each wheel's two, the model's velocity
+/// constraints, and the rates of the configuration constraints (the wheels' heights where a
+/// model does not place a centre from its contact, then the model's), with the wheels'
+/// contacts and the configuration constraints `(name, f)`.
+type Gathered = (Vec<ConstraintRow>, Vec<WheelContact>, Vec<(String, Id)>);
+
+fn gather_rows(ex: &mut Exprs, system: &System) -> Result<Gathered, MechError> {
     let mut rows = Vec::new();
     let mut wheels = Vec::new();
     let frames = Frames::of(ex, system);
-    // The configuration constraints, (name, f): the wheels' heights where a model does not
-    // place a centre from its contact, then the model's.
     let mut configuration: Vec<(String, Id)> = Vec::new();
     for w in &system.wheels {
         let (contact, pair) = wheel_rows(ex, system, &frames, w)?;
@@ -224,13 +280,16 @@ pub(crate) fn constraints(
             expression: rate,
         });
     }
-    for r in &mut rows {
-        r.expression = match change {
-            Some(change) => change.of(ex, r.expression),
-            None => form.of(ex, r.expression),
-        };
-    }
-    let speeds = state.speeds.clone();
+    Ok((rows, wheels, configuration))
+}
+
+/// `A = ∂row/∂u`, each entry free of the speeds (else the row is not linear in them).
+fn linear_in_speeds(
+    ex: &mut Exprs,
+    rows: &[ConstraintRow],
+    speeds: &[Symbol],
+    form: Form,
+) -> Result<Vec<Vec<Id>>, MechError> {
     let matrix: Vec<Vec<Id>> = rows
         .iter()
         .map(|r| {
@@ -260,29 +319,20 @@ pub(crate) fn constraints(
             }
         }
     }
-    let numeric = Numeric::new(system, &state.coordinates);
-    let values = numeric.matrix(ex, &matrix)?;
-    let (kept, dropped) = independent_rows(&values);
-    let redundant: Vec<ConstraintRow> = dropped.iter().map(|&i| rows[i].clone()).collect();
-    let rows: Vec<ConstraintRow> = kept.iter().map(|&i| rows[i].clone()).collect();
-    let matrix: Vec<Vec<Id>> = kept.iter().map(|&i| matrix[i].clone()).collect();
-    let values: Vec<Vec<f64>> = kept.iter().map(|&i| values[i].clone()).collect();
-    if rows.len() >= speeds.len() {
-        return Err(MechError::Constraint {
-            of: None,
-            what: format!(
-                "{} independent velocity constraints leave none of the {} speeds free",
-                rows.len(),
-                speeds.len()
-            ),
-            hint: "a system needs at least one speed more than independent constraints".into(),
-        });
-    }
-    let implied: Vec<&str> = redundant.iter().map(|r| r.name.as_str()).collect();
-    let (dependent, chosen) = dependent_speeds(ex, system, &speeds, &values, &implied)?;
+    Ok(matrix)
+}
+
+/// `b` (the rows at rest, negated) and `g` of `A u̇ = g`: each row `A u − b` differentiated
+/// along the motion by the coordinates, `g = −Σⱼ ∂(A u − b)/∂qⱼ q̇ⱼ`.
+fn rhs_and_rates(
+    ex: &mut Exprs,
+    rows: &[ConstraintRow],
+    state: &State,
+    form: Form,
+) -> (Vec<Id>, Vec<Id>) {
     let zero = ex.zero();
     let at_rest: std::collections::HashMap<Id, Id> =
-        speeds.iter().map(|&u| (ex.sym(u), zero)).collect();
+        state.speeds.iter().map(|&u| (ex.sym(u), zero)).collect();
     let rhs: Vec<Id> = rows
         .iter()
         .map(|r| {
@@ -308,25 +358,7 @@ pub(crate) fn constraints(
             form.of(ex, g)
         })
         .collect();
-    let configuration: Vec<(String, Id)> = configuration
-        .into_iter()
-        .filter(|c| rows.iter().any(|r| r.origin == RowOrigin::Configuration && r.name == c.0))
-        .map(|(name, f)| (name, form.of(ex, f)))
-        .collect();
-    let dependent_coordinates =
-        dependent_coordinates(ex, state, &dependent, &configuration, &numeric)?;
-    Ok(Some(Constraints {
-        rows,
-        redundant,
-        dependent,
-        chosen,
-        matrix,
-        rhs,
-        acceleration,
-        wheels,
-        configuration,
-        dependent_coordinates,
-    }))
+    (rhs, acceleration)
 }
 
 /// The coordinates a state's configuration constraints are solved for: with the
@@ -429,27 +461,7 @@ fn wheel_rows(
     };
     let zero = ex.zero();
     let one = ex.one();
-    // `n` and the factor `k` every row is multiplied by (`d = k n` with `k = s` on the
-    // way without a frame's axis).
-    let (n, scale, d, k) = match frame_axis_down(ex, system, frames, &a, sq) {
-        Some(n) => {
-            let s = ex.neg(n[2]);
-            let s = ex.canonical(s);
-            (n, s, n, one)
-        }
-        None => {
-            let s = ex.sqrt(sq);
-            let d: Vec3 = [ex.mul2(a[0], a[2]), ex.mul2(a[1], a[2]), {
-                let zz = ex.mul2(a[2], a[2]);
-                ex.sub(zz, one)
-            }];
-            let n = d.map(|x| {
-                let q = ex.div(x, s);
-                ex.canonical(q)
-            });
-            (n, s, d, s)
-        }
-    };
+    let Direction { n, scale, d, k } = contact_direction(ex, system, frames, &a, sq);
     // The contact's height `c_z + r n_z` must vanish: the centre placed from the contact.
     // Without a frame's axis, `n_z = −s` with `s = sqrt(…) ≥ 0`, so the condition is
     // `c_z² = r² s²` with the centre above the ground at `q = 0` (a polynomial identity,
@@ -505,6 +517,45 @@ fn wheel_rows(
         WheelContact { name: w.name.clone(), axle: a, scale, to_contact, height: free_height },
         rows,
     ))
+}
+
+/// The contact direction of a wheel: `n`, the unit downward direction in its plane; `s`
+/// with `s² = a_x² + a_y²`; and `d = k n` with the factor `k` every row is multiplied by
+/// (one where `n` is a frame's axis, else `s`, `d = a (a·z) − z`).
+struct Direction {
+    n: Vec3,
+    scale: Id,
+    d: Vec3,
+    k: Id,
+}
+
+fn contact_direction(
+    ex: &mut Exprs,
+    system: &System,
+    frames: &Frames,
+    a: &Vec3,
+    sq: Id,
+) -> Direction {
+    let one = ex.one();
+    match frame_axis_down(ex, system, frames, a, sq) {
+        Some(n) => {
+            let s = ex.neg(n[2]);
+            let scale = ex.canonical(s);
+            Direction { n, scale, d: n, k: one }
+        }
+        None => {
+            let s = ex.sqrt(sq);
+            let d: Vec3 = [ex.mul2(a[0], a[2]), ex.mul2(a[1], a[2]), {
+                let zz = ex.mul2(a[2], a[2]);
+                ex.sub(zz, one)
+            }];
+            let n = d.map(|x| {
+                let q = ex.div(x, s);
+                ex.canonical(q)
+            });
+            Direction { n, scale: s, d, k: s }
+        }
+    }
 }
 
 /// The axis of a frame (or its opposite) that is the unit downward direction in the plane

@@ -205,7 +205,7 @@ pub mod chaplygin_sleigh {
             let s = self.speeds(x);
             self.kinetic_energy(&q, &s) + self.potential_energy(&q)
         }
-        /// The Jacobians `∂ẋ/∂x` and `∂ẋ/∂u` of [`Self::eom_rhs`] at `(x, u)` (rows by state; exact: the derivatives symbolic, the solves of `[M Aᵀ; A 0]`, of `A_d` and of the dependent speeds numeric).
+        /// The Jacobians `∂ẋ/∂x` and `∂ẋ/∂u` of [`Self::rhs`] at `(x, u)` (rows by state; exact: the derivatives symbolic, the solves of `[M Aᵀ; A 0]`, of `A_d` and of the dependent speeds numeric).
         pub fn jacobians(
             &self,
             x: &[F; NX],
