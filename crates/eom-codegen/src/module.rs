@@ -411,12 +411,22 @@ impl<'a> Module<'a> {
         );
     }
 
+    /// The names of the rows of `M` and `F` in the doc comments: the coordinates where the
+    /// speeds are their rates, else the declared speeds.
+    fn row_names(&self) -> Vec<String> {
+        let sys = &self.eq.system;
+        if sys.speeds.is_empty() {
+            sys.coordinates.iter().map(|c| c.name.clone()).collect()
+        } else {
+            sys.speeds.iter().map(|s| s.name.clone()).collect()
+        }
+    }
+
     /// `mass_matrix`: `M(q)`, its entries shown in the doc comment.
     fn mass_matrix(&mut self) {
         let eq = self.eq;
         let sn = self.lay.size;
-        let coord_names: Vec<&str> =
-            eq.system.coordinates.iter().map(|c| c.name.as_str()).collect();
+        let coord_names = self.row_names();
         let mm = self.mass_matrix_entries();
         let mut d = String::from("The mass matrix `M(q)`:\n\n```text\n");
         for (i, row) in eq.mass_matrix.iter().enumerate() {
@@ -447,8 +457,9 @@ impl<'a> Module<'a> {
         let eq = self.eq;
         let (sn, sp) = (self.lay.size, self.lay.arg);
         let mut d = String::from("The forcing `F(q, q̇, u)` of `M q̈ = F`:\n\n```text\n");
+        let rows = self.row_names();
         for (i, &f) in eq.forcing.iter().enumerate() {
-            let _ = writeln!(d, "F[{}] = {}", eq.system.coordinates[i].name, doc_text(&self.ex, f));
+            let _ = writeln!(d, "F[{}] = {}", rows[i], doc_text(&self.ex, f));
         }
         d.push_str("```");
         doc(&mut self.out, &d);

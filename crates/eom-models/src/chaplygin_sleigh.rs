@@ -70,15 +70,15 @@ pub mod chaplygin_sleigh {
         /// The mass matrix `M(q)`:
         ///
         /// ```text
-        /// M[x][x] = m
-        /// M[x][y] = 0
-        /// M[x][theta] = 0
-        /// M[y][x] = 0
-        /// M[y][y] = m
-        /// M[y][theta] = a*m
-        /// M[theta][x] = 0
-        /// M[theta][y] = a*m
-        /// M[theta][theta] = I + a^2*m
+        /// M[u][u] = m
+        /// M[u][v] = 0
+        /// M[u][w] = 0
+        /// M[v][u] = 0
+        /// M[v][v] = m
+        /// M[v][w] = a*m
+        /// M[w][u] = 0
+        /// M[w][v] = a*m
+        /// M[w][w] = I + a^2*m
         /// ```
         pub fn mass_matrix(&self, q: &[F; N]) -> [[F; N]; N] {
             let Params { m, I, a, .. } = self.params;
@@ -92,9 +92,9 @@ pub mod chaplygin_sleigh {
         /// The forcing `F(q, q̇, u)` of `M q̈ = F`:
         ///
         /// ```text
-        /// F[x] = a*m*w^2 + m*v*w
-        /// F[y] = -m*u*w
-        /// F[theta] = -a*m*u*w
+        /// F[u] = a*m*w^2 + m*v*w
+        /// F[v] = -m*u*w
+        /// F[w] = -a*m*u*w
         /// ```
         pub fn forcing(&self, q: &[F; N], s: &[F; N], u: &[F; NU]) -> [F; N] {
             let Params { m, a, .. } = self.params;

@@ -72,15 +72,15 @@ pub mod heavy_top_body_rates {
         /// The mass matrix `M(q)`:
         ///
         /// ```text
-        /// M[psi][psi] = A + l^2*m
-        /// M[psi][theta] = 0
-        /// M[psi][phi] = 0
-        /// M[theta][psi] = 0
-        /// M[theta][theta] = A + l^2*m
-        /// M[theta][phi] = 0
-        /// M[phi][psi] = 0
-        /// M[phi][theta] = 0
-        /// M[phi][phi] = C
+        /// M[w_1][w_1] = A + l^2*m
+        /// M[w_1][w_2] = 0
+        /// M[w_1][w_3] = 0
+        /// M[w_2][w_1] = 0
+        /// M[w_2][w_2] = A + l^2*m
+        /// M[w_2][w_3] = 0
+        /// M[w_3][w_1] = 0
+        /// M[w_3][w_2] = 0
+        /// M[w_3][w_3] = C
         /// ```
         pub fn mass_matrix(&self, q: &[F; N]) -> [[F; N]; N] {
             let Params { m, l, A, C, .. } = self.params;
@@ -94,9 +94,9 @@ pub mod heavy_top_body_rates {
         /// The forcing `F(q, q̇, u)` of `M q̈ = F`:
         ///
         /// ```text
-        /// F[psi] = a sum of 97 terms (`eom derive` prints it)
-        /// F[theta] = a sum of 103 terms (`eom derive` prints it)
-        /// F[phi] = 0
+        /// F[w_1] = a sum of 97 terms (`eom derive` prints it)
+        /// F[w_2] = a sum of 103 terms (`eom derive` prints it)
+        /// F[w_3] = 0
         /// ```
         pub fn forcing(&self, q: &[F; N], s: &[F; N], u: &[F; NU]) -> [F; N] {
             let Params { m, l, A, C, g, .. } = self.params;
