@@ -332,7 +332,7 @@ fn generated_constrained_code_matches_the_tape() {
     let u = [0.4, -0.1];
     let m = two_wheeled_robot::TwoWheeledRobot::default();
     check("two_wheeled_robot", &x, &u, &m.rhs(&x, &u), &m.speeds(&x), m.energy(&x));
-    let mut x = vec![-1.0, 0.3, -0.8, 0.7];
+    let mut x = vec![0.6, 0.3, 0.8, 0.7];
     let closed = tape("four_bar");
     closed.complete_configuration(&mut x).unwrap();
     let xs: [f64; four_bar::NX] = x.clone().try_into().unwrap();
@@ -390,28 +390,30 @@ impl<F: Fn(&[f64], &mut [f64])> Dynamics for Ode<F> {
 
 /// The four-bar as a parallelogram (crank = rocker, coupler = ground): the coupler only
 /// translates, `θ₂ = 0`, `θ₃ = θ₁`, and the crank is a pendulum of inertia
-/// `J = (m₁ + m₃) a²/3 + m₂ a²` under the weight `(m₁/2 + m₃/2 + m₂) g a cos θ₁`. The
+/// `J = (m₁ + m₃) a²/3 + m₂ a²` under the weight `(m₁/2 + m₃/2 + m₂) g a sin θ₁` (its angle
+/// from the downward vertical). The
 /// constrained motion eom integrates (three coordinates, one independent speed, the loop
 /// closed from a guess) follows that one-coordinate equation, and the loop stays closed.
 #[test]
 fn the_four_bar_follows_its_closed_form_and_its_loop_closes() {
     let (m1, m2, m3, a, g) = (0.5, 1.0, 0.5, 0.3, 9.81);
     let model = tape("four_bar");
-    // θ₃ given as a guess on the parallelogram's branch; θ₂ from zero.
-    let mut x0 = vec![-1.0, 0.3, -0.8, 0.0];
+    // θ₃ given as a guess on the parallelogram's branch, θ₂ as one where the coupler and
+    // the rocker line up (Newton's matrix singular there: the damped step goes on).
+    let mut x0 = vec![0.57, 0.3, 0.3, 0.0];
     assert!(model.complete_configuration(&mut x0).is_ok());
-    assert!(x0[1].abs() < 1e-12 && (x0[2] + 1.0).abs() < 1e-12, "closed at {x0:?}");
+    assert!(x0[1].abs() < 1e-12 && (x0[2] - 0.57).abs() < 1e-12, "closed at {x0:?}");
     let dopri = || Dopri5::new().with_rtol(1e-11).with_atol(1e-11);
     let sol = dopri().solve(&model, &ZeroInput, 0.0, 3.0, &x0).unwrap();
     let j = (m1 + m3) * a * a / 3.0 + m2 * a * a;
     let weight = (m1 / 2.0 + m3 / 2.0 + m2) * g * a;
     let pendulum = Ode(2, |x: &[f64], dx: &mut [f64]| {
         dx[0] = x[1];
-        dx[1] = -weight * x[0].cos() / j;
+        dx[1] = -weight * x[0].sin() / j;
     });
     let times = sol.times().to_vec();
     let closed =
-        dopri().with_sample_times(times).solve(&pendulum, &ZeroInput, 0.0, 3.0, &[-1.0, 0.0]);
+        dopri().with_sample_times(times).solve(&pendulum, &ZeroInput, 0.0, 3.0, &[0.57, 0.0]);
     let closed = closed.unwrap();
     for (x, y) in sol.states().zip(closed.states()) {
         assert!((x[0] - y[0]).abs() < 1e-7 && (x[3] - y[1]).abs() < 1e-6, "{x:?} against {y:?}");
@@ -542,8 +544,7 @@ fn constrained_models_linearize_at_their_equilibria() {
     use eom_control::LinearSystem;
     let (m1, m2, m3, a, g) = (0.5_f64, 1.0_f64, 0.5_f64, 0.3_f64, 9.81_f64);
     let model = tape("four_bar");
-    let h = -std::f64::consts::FRAC_PI_2;
-    let mut x = vec![h, 0.2, h + 0.1, 0.0];
+    let mut x = vec![0.0, 0.2, 0.1, 0.0];
     model.complete_configuration(&mut x).unwrap();
     let lin = LinearSystem::linearize(&model, &x, &[0.0]).unwrap();
     let j = (m1 + m3) * a * a / 3.0 + m2 * a * a;
@@ -621,7 +622,7 @@ fn generated_constrained_jacobians_match_central_differences() {
         [0.4, -0.1],
     );
     // The four-bar off its closed loop would not be a state: closed first.
-    let mut x = vec![-1.0, 0.3, -0.8, 0.7];
+    let mut x = vec![0.6, 0.3, 0.8, 0.7];
     tape("four_bar").complete_configuration(&mut x).unwrap();
     let m = four_bar::FourBar::default();
     check("four_bar", |x, u| m.rhs(x, u), |x, u| m.jacobians(x, u), x.try_into().unwrap(), [0.2]);

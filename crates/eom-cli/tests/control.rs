@@ -261,14 +261,7 @@ fn constrained_models_are_designed_for_on_the_states_that_remain() {
     let v = json(&eom(&["lqr", "models/two_wheeled_robot.toml", "--format", "json"]));
     let poles = v["poles"].as_array().expect("closed-loop poles");
     assert!(poles.iter().all(|p| p[0].as_f64().unwrap() < 0.0), "{poles:?}");
-    let (_, v) = growth(&[
-        "linearize",
-        "models/four_bar.toml",
-        "--at",
-        "theta_1=-1.5707963267948966,theta_3=-1.5",
-        "--format",
-        "json",
-    ]);
+    let (_, v) = growth(&["linearize", "models/four_bar.toml", "--format", "json"]);
     assert_eq!(v["state"], serde_json::json!(["theta_1", "theta_1_dot"]));
     let omega = ((0.25 + 0.25 + 1.0) * 9.81 * 0.3 / (0.5 * 0.09 / 3.0 * 2.0 + 0.09_f64)).sqrt();
     let im = v["eigenvalues"][0][1].as_f64().unwrap().abs();

@@ -90,9 +90,9 @@ pub mod four_bar {
         ///
         /// ```text
         /// M[theta_1][theta_1] = a^2*m_1/3 + a^2*m_2
-        /// M[theta_1][theta_2] = a*b*m_2*cos(theta_1 - theta_2)/2
+        /// M[theta_1][theta_2] = a*b*m_2*sin(theta_1 - theta_2)/2
         /// M[theta_1][theta_3] = 0
-        /// M[theta_2][theta_1] = a*b*m_2*cos(theta_1 - theta_2)/2
+        /// M[theta_2][theta_1] = a*b*m_2*sin(theta_1 - theta_2)/2
         /// M[theta_2][theta_2] = b^2*m_2/3
         /// M[theta_2][theta_3] = 0
         /// M[theta_3][theta_1] = 0
@@ -103,7 +103,7 @@ pub mod four_bar {
             let Params { m_1, m_2, m_3, a, b, c, .. } = self.params;
             let [theta_1, theta_2, _] = *q;
             let t0 = a * a;
-            let t1 = (theta_1 - theta_2).cos();
+            let t1 = (theta_1 - theta_2).sin();
             let t2 = k::<F>(0.5) * a * b * m_2 * t1;
             [
                 [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t2, F::zero()],
@@ -114,23 +114,23 @@ pub mod four_bar {
         /// The forcing `F(q, q̇, u)` of `M q̈ = F`:
         ///
         /// ```text
-        /// F[theta_1] = T - a*b*m_2*sin(theta_1 - theta_2)*dot(theta_2)^2/2 - a*g*m_1*cos(theta_1)/2 - a*g*m_2*cos(theta_1)
-        /// F[theta_2] = a*b*m_2*sin(theta_1 - theta_2)*dot(theta_1)^2/2 - b*g*m_2*cos(theta_2)/2
-        /// F[theta_3] = -c*g*m_3*cos(theta_3)/2
+        /// F[theta_1] = T + a*b*m_2*cos(theta_1 - theta_2)*dot(theta_2)^2/2 - a*g*m_1*sin(theta_1)/2 - a*g*m_2*sin(theta_1)
+        /// F[theta_2] = -a*b*m_2*cos(theta_1 - theta_2)*dot(theta_1)^2/2 - b*g*m_2*cos(theta_2)/2
+        /// F[theta_3] = -c*g*m_3*sin(theta_3)/2
         /// ```
         pub fn forcing(&self, q: &[F; N], qd: &[F; N], u: &[F; NU]) -> [F; N] {
             let Params { m_1, m_2, m_3, a, b, c, g, .. } = self.params;
             let [theta_1, theta_2, theta_3] = *q;
             let [dot_theta_1, dot_theta_2, _] = *qd;
             let [T] = *u;
-            let t0 = theta_1.cos();
+            let t0 = theta_1.sin();
             let t1 = theta_2.cos();
-            let t2 = theta_3.cos();
-            let t3 = (theta_1 - theta_2).sin();
+            let t2 = theta_3.sin();
+            let t3 = (theta_1 - theta_2).cos();
             [
-                T - k::<F>(0.5) * a * b * m_2 * t3 * dot_theta_2 * dot_theta_2
+                T + k::<F>(0.5) * a * b * m_2 * t3 * dot_theta_2 * dot_theta_2
                     - k::<F>(0.5) * a * g * m_1 * t0 - a * g * m_2 * t0,
-                k::<F>(0.5) * a * b * m_2 * t3 * dot_theta_1 * dot_theta_1
+                -k::<F>(0.5) * a * b * m_2 * t3 * dot_theta_1 * dot_theta_1
                     - k::<F>(0.5) * b * g * m_2 * t1,
                 -(k::<F>(0.5) * c * g * m_3 * t2),
             ]
@@ -142,8 +142,8 @@ pub mod four_bar {
         /// The velocity constraints `A(q) s = b(q)`, one row each:
         ///
         /// ```text
-        /// loop_x: -a*sin(theta_1)*dot(theta_1) - b*sin(theta_2)*dot(theta_2) + c*sin(theta_3)*dot(theta_3) = 0
-        /// loop_y: a*cos(theta_1)*dot(theta_1) + b*cos(theta_2)*dot(theta_2) - c*cos(theta_3)*dot(theta_3) = 0
+        /// loop_x: a*cos(theta_1)*dot(theta_1) - b*sin(theta_2)*dot(theta_2) - c*cos(theta_3)*dot(theta_3) = 0
+        /// loop_y: a*sin(theta_1)*dot(theta_1) + b*cos(theta_2)*dot(theta_2) - c*sin(theta_3)*dot(theta_3) = 0
         /// ```
         pub fn constraints(&self, q: &[F; N]) -> ([[F; N]; NC], [F; NC]) {
             let Params { a, b, c, .. } = self.params;
@@ -152,7 +152,7 @@ pub mod four_bar {
             let (t2, t3) = theta_2.sin_cos();
             let (t4, t5) = theta_3.sin_cos();
             (
-                [[-(a * t0), -(b * t2), c * t4], [a * t1, b * t3, -(c * t5)]],
+                [[a * t1, -(b * t2), -(c * t5)], [a * t0, b * t3, -(c * t4)]],
                 [F::zero(), F::zero()],
             )
         }
@@ -168,15 +168,15 @@ pub mod four_bar {
             let t7 = dot_theta_2 * dot_theta_2;
             let t8 = dot_theta_3 * dot_theta_3;
             [
-                a * t1 * t6 + b * t3 * t7 - c * t5 * t8,
-                a * t0 * t6 + b * t2 * t7 - c * t4 * t8,
+                a * t0 * t6 + b * t3 * t7 - c * t4 * t8,
+                -a * t1 * t6 + b * t2 * t7 + c * t5 * t8,
             ]
         }
         /// The residuals `f(q)` of the configuration constraints, zero where the loop closes:
         ///
         /// ```text
-        /// loop_x: a*cos(theta_1) + b*cos(theta_2) - c*cos(theta_3) - d = 0
-        /// loop_y: a*sin(theta_1) + b*sin(theta_2) - c*sin(theta_3) = 0
+        /// loop_x: a*sin(theta_1) + b*cos(theta_2) - c*sin(theta_3) - d = 0
+        /// loop_y: -a*cos(theta_1) + b*sin(theta_2) + c*cos(theta_3) = 0
         /// ```
         pub fn configuration(&self, q: &[F; N]) -> [F; 2] {
             let Params { a, b, c, d, .. } = self.params;
@@ -184,7 +184,7 @@ pub mod four_bar {
             let (t0, t1) = theta_1.sin_cos();
             let (t2, t3) = theta_2.sin_cos();
             let (t4, t5) = theta_3.sin_cos();
-            [a * t1 + b * t3 - c * t5 - d, a * t0 + b * t2 - c * t4]
+            [a * t0 + b * t3 - c * t4 - d, -a * t1 + b * t2 + c * t5]
         }
         /// All the speeds at the state `x = [q, u_i]`: the independent ones as they are, the dependent ones solved from `A_d u_d = b − A_i u_i` (NaN where `A_d` is singular).
         pub fn speeds(&self, x: &[F; NX]) -> [F; N] {
@@ -221,21 +221,21 @@ pub mod four_bar {
             let [dot_theta_1, dot_theta_2, _] = *qd;
             let [T] = *u;
             let t0 = a * a;
-            let t1 = theta_1.cos();
+            let t1 = theta_1.sin();
             let t2 = theta_2.cos();
-            let t3 = theta_3.cos();
+            let t3 = theta_3.sin();
             let t4 = theta_1 - theta_2;
             let (t5, t6) = t4.sin_cos();
-            let t7 = k::<F>(0.5) * a * b * m_2 * t6;
+            let t7 = k::<F>(0.5) * a * b * m_2 * t5;
             let eom_m = [
                 [k::<F>(0.3333333333333333) * t0 * m_1 + t0 * m_2, t7, F::zero()],
                 [t7, k::<F>(0.3333333333333333) * b * b * m_2, F::zero()],
                 [F::zero(), F::zero(), k::<F>(0.3333333333333333) * c * c * m_3],
             ];
             let eom_f = [
-                T - k::<F>(0.5) * a * b * m_2 * t5 * dot_theta_2 * dot_theta_2
+                T + k::<F>(0.5) * a * b * m_2 * t6 * dot_theta_2 * dot_theta_2
                     - k::<F>(0.5) * a * g * m_1 * t1 - a * g * m_2 * t1,
-                k::<F>(0.5) * a * b * m_2 * t5 * dot_theta_1 * dot_theta_1
+                -k::<F>(0.5) * a * b * m_2 * t6 * dot_theta_1 * dot_theta_1
                     - k::<F>(0.5) * b * g * m_2 * t2,
                 -(k::<F>(0.5) * c * g * m_3 * t3),
             ];
@@ -261,7 +261,7 @@ pub mod four_bar {
         /// The kinetic energy `K`:
         ///
         /// ```text
-        /// a^2*m_1*dot(theta_1)^2/6 + a^2*m_2*dot(theta_1)^2/2 + a*b*m_2*cos(theta_1 - theta_2)*dot(theta_1)*dot(theta_2)/2 + b^2*m_2*dot(theta_2)^2/6 + c^2*m_3*dot(theta_3)^2/6
+        /// a^2*m_1*dot(theta_1)^2/6 + a^2*m_2*dot(theta_1)^2/2 + a*b*m_2*sin(theta_1 - theta_2)*dot(theta_1)*dot(theta_2)/2 + b^2*m_2*dot(theta_2)^2/6 + c^2*m_3*dot(theta_3)^2/6
         /// ```
         pub fn kinetic_energy(&self, q: &[F; N], qd: &[F; N]) -> F {
             let Params { m_1, m_2, m_3, a, b, c, .. } = self.params;
@@ -269,7 +269,7 @@ pub mod four_bar {
             let [dot_theta_1, dot_theta_2, dot_theta_3] = *qd;
             let t0 = a * a;
             let t1 = dot_theta_1 * dot_theta_1;
-            let t2 = (theta_1 - theta_2).cos();
+            let t2 = (theta_1 - theta_2).sin();
             k::<F>(0.16666666666666666) * t0 * m_1 * t1 + k::<F>(0.5) * t0 * m_2 * t1
                 + k::<F>(0.5) * a * b * m_2 * t2 * dot_theta_1 * dot_theta_2
                 + k::<F>(0.16666666666666666) * b * b * m_2 * dot_theta_2 * dot_theta_2
@@ -278,16 +278,16 @@ pub mod four_bar {
         /// The potential energy `Π`:
         ///
         /// ```text
-        /// a*g*m_1*sin(theta_1)/2 + a*g*m_2*sin(theta_1) + b*g*m_2*sin(theta_2)/2 + c*g*m_3*sin(theta_3)/2
+        /// -a*g*m_1*cos(theta_1)/2 - a*g*m_2*cos(theta_1) + b*g*m_2*sin(theta_2)/2 - c*g*m_3*cos(theta_3)/2
         /// ```
         pub fn potential_energy(&self, q: &[F; N]) -> F {
             let Params { m_1, m_2, m_3, a, b, c, g, .. } = self.params;
             let [theta_1, theta_2, theta_3] = *q;
-            let t0 = theta_1.sin();
+            let t0 = theta_1.cos();
             let t1 = theta_2.sin();
-            let t2 = theta_3.sin();
-            k::<F>(0.5) * a * g * m_1 * t0 + a * g * m_2 * t0
-                + k::<F>(0.5) * b * g * m_2 * t1 + k::<F>(0.5) * c * g * m_3 * t2
+            let t2 = theta_3.cos();
+            -k::<F>(0.5) * a * g * m_1 * t0 - a * g * m_2 * t0
+                + k::<F>(0.5) * b * g * m_2 * t1 - k::<F>(0.5) * c * g * m_3 * t2
         }
         /// The total mechanical energy `K + Π` at the state `x = [q, u_i]`, the dependent speeds solved from the constraints.
         pub fn energy(&self, x: &[F; NX]) -> F {
@@ -348,34 +348,34 @@ pub mod four_bar {
             let t10 = dot_theta_2 * dot_theta_2;
             let t11 = dot_theta_3 * dot_theta_3;
             let mut eom_d = [[F::zero(); NY]; NK];
-            eom_d[0][0] = k::<F>(0.5) * a * b * eom_a[1] * m_2 * t8
-                - k::<F>(0.5) * a * b * m_2 * t9 * t10 + a * eom_mu[0] * t1
-                + a * eom_mu[1] * t0 + k::<F>(0.5) * a * g * m_1 * t0 + a * g * m_2 * t0;
-            eom_d[1][0] = k::<F>(0.5) * a * b * eom_a[0] * m_2 * t8
-                + k::<F>(0.5) * a * b * m_2 * t9 * t6;
+            eom_d[0][0] = -k::<F>(0.5) * a * b * eom_a[1] * m_2 * t9
+                - k::<F>(0.5) * a * b * m_2 * t8 * t10 + a * eom_mu[0] * t0
+                - a * eom_mu[1] * t1 - k::<F>(0.5) * a * g * m_1 * t1 - a * g * m_2 * t1;
+            eom_d[1][0] = -k::<F>(0.5) * a * b * eom_a[0] * m_2 * t9
+                + k::<F>(0.5) * a * b * m_2 * t8 * t6;
             eom_d[2][0] = F::zero();
-            eom_d[3][0] = a * eom_a[0] * t1 - a * t0 * t6;
-            eom_d[4][0] = a * eom_a[0] * t0 + a * t1 * t6;
-            eom_d[0][1] = -k::<F>(0.5) * a * b * eom_a[1] * m_2 * t8
-                + k::<F>(0.5) * a * b * m_2 * t9 * t10;
-            eom_d[1][1] = -k::<F>(0.5) * a * b * eom_a[0] * m_2 * t8
-                - k::<F>(0.5) * a * b * m_2 * t9 * t6 + b * eom_mu[0] * t3
+            eom_d[3][0] = a * eom_a[0] * t0 + a * t1 * t6;
+            eom_d[4][0] = -a * eom_a[0] * t1 + a * t0 * t6;
+            eom_d[0][1] = k::<F>(0.5) * a * b * eom_a[1] * m_2 * t9
+                + k::<F>(0.5) * a * b * m_2 * t8 * t10;
+            eom_d[1][1] = k::<F>(0.5) * a * b * eom_a[0] * m_2 * t9
+                - k::<F>(0.5) * a * b * m_2 * t8 * t6 + b * eom_mu[0] * t3
                 + b * eom_mu[1] * t2 + k::<F>(0.5) * b * g * m_2 * t2;
             eom_d[2][1] = F::zero();
             eom_d[3][1] = b * eom_a[1] * t3 - b * t2 * t10;
             eom_d[4][1] = b * eom_a[1] * t2 + b * t3 * t10;
             eom_d[0][2] = F::zero();
             eom_d[1][2] = F::zero();
-            eom_d[2][2] = -c * eom_mu[0] * t5 - c * eom_mu[1] * t4
-                + k::<F>(0.5) * c * g * m_3 * t4;
-            eom_d[3][2] = -c * eom_a[2] * t5 + c * t4 * t11;
-            eom_d[4][2] = -c * eom_a[2] * t4 - c * t5 * t11;
+            eom_d[2][2] = -c * eom_mu[0] * t4 + c * eom_mu[1] * t5
+                - k::<F>(0.5) * c * g * m_3 * t5;
+            eom_d[3][2] = -c * eom_a[2] * t4 - c * t5 * t11;
+            eom_d[4][2] = c * eom_a[2] * t5 - c * t4 * t11;
             eom_d[0][3] = F::zero();
-            eom_d[1][3] = a * b * m_2 * t8 * dot_theta_1;
+            eom_d[1][3] = -(a * b * m_2 * t9 * dot_theta_1);
             eom_d[2][3] = F::zero();
-            eom_d[3][3] = k::<F>(2.0) * a * t1 * dot_theta_1;
-            eom_d[4][3] = k::<F>(2.0) * a * t0 * dot_theta_1;
-            eom_d[0][4] = -(a * b * m_2 * t8 * dot_theta_2);
+            eom_d[3][3] = k::<F>(2.0) * a * t0 * dot_theta_1;
+            eom_d[4][3] = -(k::<F>(2.0) * a * t1 * dot_theta_1);
+            eom_d[0][4] = a * b * m_2 * t9 * dot_theta_2;
             eom_d[1][4] = F::zero();
             eom_d[2][4] = F::zero();
             eom_d[3][4] = k::<F>(2.0) * b * t3 * dot_theta_2;
@@ -383,8 +383,8 @@ pub mod four_bar {
             eom_d[0][5] = F::zero();
             eom_d[1][5] = F::zero();
             eom_d[2][5] = F::zero();
-            eom_d[3][5] = -(k::<F>(2.0) * c * t5 * dot_theta_3);
-            eom_d[4][5] = -(k::<F>(2.0) * c * t4 * dot_theta_3);
+            eom_d[3][5] = -(k::<F>(2.0) * c * t4 * dot_theta_3);
+            eom_d[4][5] = k::<F>(2.0) * c * t5 * dot_theta_3;
             let mut eom_kd = eom_kk;
             let _ = lu_solve(&mut eom_kd, &mut eom_d);
             let mut eom_ad = [[F::zero(); NC]; NC];
@@ -397,12 +397,12 @@ pub mod four_bar {
                     eom_rhs[r][N + j] = -eom_am[r][c];
                 }
             }
-            eom_rhs[0][0] = -(-(a * t1 * dot_theta_1));
-            eom_rhs[1][0] = -(-(a * t0 * dot_theta_1));
+            eom_rhs[0][0] = -(-(a * t0 * dot_theta_1));
+            eom_rhs[1][0] = -(a * t1 * dot_theta_1);
             eom_rhs[0][1] = -(-(b * t3 * dot_theta_2));
             eom_rhs[1][1] = -(-(b * t2 * dot_theta_2));
-            eom_rhs[0][2] = -(c * t5 * dot_theta_3);
-            eom_rhs[1][2] = -(c * t4 * dot_theta_3);
+            eom_rhs[0][2] = -(c * t4 * dot_theta_3);
+            eom_rhs[1][2] = -(-(c * t5 * dot_theta_3));
             let _ = lu_solve(&mut eom_ad, &mut eom_rhs);
             let mut eom_du = [[F::zero(); NX]; N];
             for (j, &c) in INDEPENDENT.iter().enumerate() {

@@ -385,28 +385,59 @@ impl TapeModel {
         c.tape.eval_alloc(&args)
     }
 
-    /// Solves the configuration constraints for the dependent coordinates of `x` by
-    /// Newton's method from the values `x` holds, the other coordinates as given; the
-    /// number of iterations, or where no solution is near (the residual does not fall
-    /// below `1e-12` relative within 50 steps of at most one radian or unit each).
+    /// Solves the configuration constraints for the dependent coordinates of `x` from the
+    /// values `x` holds, the other coordinates as given, by Newton's method damped where its
+    /// step would not lower the residual or its matrix is singular (Levenberg–Marquardt: a
+    /// guess where two links line up still converges); the number of iterations, or where
+    /// no solution is near (the residual not below `1e-12` relative within 100 steps).
     pub fn complete_configuration(&self, x: &mut [f64]) -> Result<usize, NotClosed> {
         let Some(c) = &self.configuration else { return Ok(0) };
         let m = c.names.len();
         let scale = 1.0 + x[..self.n].iter().fold(0.0_f64, |s, v| s.max(v.abs()));
-        for iteration in 0..50 {
+        let norm = |f: &[f64]| f.iter().map(|v| v * v).sum::<f64>();
+        let mut damping = 0.0_f64;
+        for iteration in 0..100 {
             let out = self.configuration_at(c, x);
             let (f, jac) = out.split_at(m);
             let worst = f.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
             if worst <= 1e-12 * scale {
                 return Ok(iteration);
             }
-            let mut a = jac.to_vec();
-            let mut b: Vec<f64> = f.iter().map(|v| -v).collect();
-            if !constrained::lu_solve(&mut a, &mut b, m, 1) {
-                break;
+            // (JᵀJ + λ diag) δ = −Jᵀ f; λ = 0 is Newton's step.
+            let mut jtj = vec![0.0; m * m];
+            let mut jtf = vec![0.0; m];
+            for i in 0..m {
+                for j in 0..m {
+                    jtj[i * m + j] = (0..m).map(|r| jac[r * m + i] * jac[r * m + j]).sum();
+                }
+                jtf[i] = -(0..m).map(|r| jac[r * m + i] * f[r]).sum::<f64>();
             }
-            for (j, &k) in c.dependent.iter().enumerate() {
-                x[k] += b[j].clamp(-1.0, 1.0);
+            let largest = (0..m).fold(0.0_f64, |s, i| s.max(jtj[i * m + i])).max(1e-300);
+            let before = norm(f);
+            let mut accepted = false;
+            for _ in 0..30 {
+                let mut a = jtj.clone();
+                for i in 0..m {
+                    a[i * m + i] += damping * largest;
+                }
+                let mut step = jtf.clone();
+                if constrained::lu_solve(&mut a, &mut step, m, 1) {
+                    let mut trial = x.to_vec();
+                    for (j, &k) in c.dependent.iter().enumerate() {
+                        trial[k] += step[j].clamp(-1.0, 1.0);
+                    }
+                    let after = self.configuration_at(c, &trial);
+                    if norm(&after[..m]) < before {
+                        x.copy_from_slice(&trial);
+                        damping = if damping < 1e-12 { 0.0 } else { damping / 10.0 };
+                        accepted = true;
+                        break;
+                    }
+                }
+                damping = if damping == 0.0 { 1e-6 } else { damping * 10.0 };
+            }
+            if !accepted {
+                break;
             }
         }
         let out = self.configuration_at(c, x);
