@@ -15,27 +15,7 @@ use eom_tape::TapeModel;
 
 use crate::Failure;
 use crate::linearize::{PointArgs, Prepared};
-
-/// Parses `NAME=VALUE` (a finite number).
-fn assignment(text: &str, flag: &str) -> Result<(String, f64), Failure> {
-    let (name, value) = text
-        .split_once('=')
-        .ok_or_else(|| Failure::Usage(format!("{flag} `{text}`: expected NAME=VALUE")))?;
-    let v: f64 = value.trim().parse().map_err(|_| {
-        Failure::Usage(format!("{flag} `{text}`: `{}` is not a number", value.trim()))
-    })?;
-    if !v.is_finite() {
-        return Err(Failure::Usage(format!("{flag} `{text}`: the value must be finite")));
-    }
-    Ok((name.trim().to_string(), v))
-}
-
-fn unknown(flag: &str, what: &str, name: &str, known: &[String]) -> Failure {
-    Failure::Usage(format!(
-        "{flag}: the model has no {what} `{name}` (it has {})",
-        known.join(", ")
-    ))
-}
+use crate::simulate::{assignment, unknown};
 
 /// The rate's name of a state's name: `x_dot` of `x`, `x_ddot` of `x_dot`, `w_dot` of `w`.
 fn rate_name(state: &str, coordinate: bool) -> String {
@@ -135,15 +115,21 @@ pub fn prepare(path: &Path, args: &PointArgs, mut eq: Equations) -> Result<Prepa
         })
         .collect();
     let mut kept: Vec<usize> = (0..x.len()).filter(|k| !dependent.contains(k)).collect();
-    let reduced = Reduced { tape: &tape, x0: x.clone(), kept: kept.clone() };
-    let (a, _) = reduced.jacobians(&u);
-    let largest = a.iter().flatten().fold(1.0_f64, |m, v| m.max(v.abs()));
+    let linearize = |kept: &[usize]| {
+        let reduced =
+            Reduced { tape: &tape, x0: x.clone(), kept: kept.to_vec(), names: &state_names };
+        let xr: Vec<f64> = kept.iter().map(|&k| x[k]).collect();
+        LinearSystem::linearize(&reduced, &xr, &u)
+            .map_err(|e| Failure::Run(format!("{shown}: {e}")))
+    };
+    let a = linearize(&kept)?.a;
+    let largest = a.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
     // The largest set of coordinates that no rate outside it depends on: start from all
     // of them, and put back each one a rate outside the set depends on, until none is.
     let mut out: Vec<bool> = kept.iter().map(|&k| k < n).collect();
     loop {
         let back = (0..kept.len()).find(|&j| {
-            out[j] && (0..kept.len()).any(|i| !out[i] && a[i][j].abs() > 1e-7 * largest)
+            out[j] && (0..kept.len()).any(|i| !out[i] && a[(i, j)].abs() > 1e-7 * largest)
         });
         match back {
             Some(j) => out[j] = false,
@@ -155,19 +141,7 @@ pub fn prepare(path: &Path, args: &PointArgs, mut eq: Equations) -> Result<Prepa
         ignorable.iter().map(|&k| (state_names[k].clone(), "the equations do not depend on it")),
     );
     kept.retain(|k| !ignorable.contains(k));
-    let reduced = Reduced { tape: &tape, x0: x.clone(), kept: kept.clone() };
-    let (a, b) = reduced.jacobians(&u);
-    let names: Vec<String> = kept.iter().map(|&k| state_names[k].clone()).collect();
-    let to_matrix = |m: &[Vec<f64>], cols: usize| {
-        eom_control::nalgebra::DMatrix::from_fn(m.len(), cols, |i, j| m[i][j])
-    };
-    let system = LinearSystem::new(
-        to_matrix(&a, kept.len()),
-        to_matrix(&b, u.len()),
-        names.clone(),
-        input_names.clone(),
-    )
-    .map_err(|e| Failure::Run(format!("{shown}: {e}")))?;
+    let system = linearize(&kept)?;
     let mut rhs = vec![0.0; x.len()];
     tape.rhs(0.0, &x, &u, &mut rhs);
     let largest = system.a.iter().chain(system.b.iter()).fold(1.0_f64, |m, v| m.max(v.abs()));
@@ -201,54 +175,41 @@ pub fn prepare(path: &Path, args: &PointArgs, mut eq: Equations) -> Result<Prepa
 }
 
 /// The rates of the kept states as a function of the kept states, the others as at `x0`
-/// and a closed loop's dependent coordinates solved again at every evaluation.
+/// and a closed loop's dependent coordinates solved again at every evaluation: a system of
+/// its own, linearized as any (central differences, `eom_sim::linearize`).
 struct Reduced<'a> {
     tape: &'a TapeModel,
     x0: Vec<f64>,
     kept: Vec<usize>,
+    names: &'a [String],
 }
 
-impl Reduced<'_> {
-    fn rates(&self, xr: &[f64], u: &[f64]) -> Vec<f64> {
+impl Dynamics for Reduced<'_> {
+    fn n_states(&self) -> usize {
+        self.kept.len()
+    }
+    fn n_inputs(&self) -> usize {
+        self.tape.n_inputs()
+    }
+    fn rhs(&self, t: f64, xr: &[f64], u: &[f64], dx: &mut [f64]) {
         let mut x = self.x0.clone();
         for (&k, &v) in self.kept.iter().zip(xr) {
             x[k] = v;
         }
         if self.tape.complete_configuration(&mut x).is_err() {
-            return vec![f64::NAN; self.kept.len()];
+            dx.fill(f64::NAN);
+            return;
         }
-        let mut dx = vec![0.0; x.len()];
-        self.tape.rhs(0.0, &x, u, &mut dx);
-        self.kept.iter().map(|&k| dx[k]).collect()
+        let mut full = vec![0.0; x.len()];
+        self.tape.rhs(t, &x, u, &mut full);
+        for (d, &k) in dx.iter_mut().zip(&self.kept) {
+            *d = full[k];
+        }
     }
-
-    /// `∂ẋ/∂x` and `∂ẋ/∂u` of the kept states by central differences, row-major.
-    fn jacobians(&self, u: &[f64]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-        let xr: Vec<f64> = self.kept.iter().map(|&k| self.x0[k]).collect();
-        let m = xr.len();
-        let mut a = vec![vec![0.0; m]; m];
-        let mut b = vec![vec![0.0; u.len()]; m];
-        let step = |v: f64| 1e-6 * v.abs().max(1.0);
-        for j in 0..m {
-            let h = step(xr[j]);
-            let (mut p, mut q) = (xr.clone(), xr.clone());
-            p[j] += h;
-            q[j] -= h;
-            let (fp, fq) = (self.rates(&p, u), self.rates(&q, u));
-            for i in 0..m {
-                a[i][j] = (fp[i] - fq[i]) / (2.0 * h);
-            }
-        }
-        for w in 0..u.len() {
-            let h = step(u[w]);
-            let (mut p, mut q) = (u.to_vec(), u.to_vec());
-            p[w] += h;
-            q[w] -= h;
-            let (fp, fq) = (self.rates(&xr, &p), self.rates(&xr, &q));
-            for i in 0..m {
-                b[i][w] = (fp[i] - fq[i]) / (2.0 * h);
-            }
-        }
-        (a, b)
+    fn state_names(&self) -> Vec<String> {
+        self.kept.iter().map(|&k| self.names[k].clone()).collect()
+    }
+    fn input_names(&self) -> Vec<String> {
+        self.tape.input_names()
     }
 }

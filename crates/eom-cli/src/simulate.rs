@@ -109,7 +109,7 @@ pub struct Run {
 }
 
 /// Splits `NAME=VALUE`; a malformed one is a usage error.
-fn assignment(text: &str, flag: &str) -> Result<(String, f64), Failure> {
+pub(crate) fn assignment(text: &str, flag: &str) -> Result<(String, f64), Failure> {
     let (name, value) = text
         .split_once('=')
         .ok_or_else(|| Failure::Usage(format!("{flag} `{text}`: expected NAME=VALUE")))?;
@@ -122,7 +122,7 @@ fn assignment(text: &str, flag: &str) -> Result<(String, f64), Failure> {
     Ok((name.trim().to_string(), value))
 }
 
-fn unknown(flag: &str, what: &str, name: &str, known: &[String]) -> Failure {
+pub(crate) fn unknown(flag: &str, what: &str, name: &str, known: &[String]) -> Failure {
     Failure::Usage(format!(
         "{flag}: the model has no {what} `{name}` (it has {})",
         known.join(", ")

@@ -56,41 +56,36 @@ impl Module<'_> {
         doc(&mut self.out, &d);
         let mut roots: Vec<Id> = c.matrix.iter().flatten().copied().collect();
         roots.extend(&c.rhs);
-        let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
-        let codes = em.emit(&roots);
         let ns = self.eq.state.n_speeds();
         let nc = c.rows.len();
-        let out = &mut self.out;
-        let _ =
-            writeln!(out, "pub fn constraints(&self, q: &[F; N]) -> ([[F; {sn}]; NC], [F; NC]) {{");
-        out.push_str(&bindings(
-            self.eq,
-            &self.leaves,
-            &used(&self.ex, &roots),
-            "q",
-            None,
-            None,
-            false,
-        ));
-        out.push_str(&em.lines.join("\n"));
+        let header =
+            format!("pub fn constraints(&self, q: &[F; N]) -> ([[F; {sn}]; NC], [F; NC]) {{");
+        let codes = self.function_of_q(&header, &roots, None);
         let rows: Vec<Vec<String>> = codes[..nc * ns].chunks(ns).map(<[String]>::to_vec).collect();
-        let _ = writeln!(out, "\n({}, {})\n}}", matrix(&rows), array(&codes[nc * ns..]));
+        let _ = writeln!(self.out, "\n({}, {})\n}}", matrix(&rows), array(&codes[nc * ns..]));
 
         doc(
             &mut self.out,
             "`g(q, s)` of `A u̇ = g`: the constraints differentiated along the motion.",
         );
-        let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
-        let codes = em.emit(&c.acceleration);
-        let out = &mut self.out;
-        let _ = writeln!(
-            out,
+        let header = format!(
             "pub fn constraint_acceleration(&self, q: &[F; N], {sp}: &[F; {sn}]) -> [F; NC] {{"
         );
-        let need = used(&self.ex, &c.acceleration);
-        out.push_str(&bindings(self.eq, &self.leaves, &need, "q", Some(sp), None, false));
+        let codes = self.function_of_q(&header, &c.acceleration, Some(sp));
+        let _ = writeln!(self.out, "\n{}\n}}", array(&codes));
+    }
+
+    /// Writes `header`, the bindings `roots` need (of `q`, and of the speeds `speeds` names)
+    /// and the lines that compute them; their codes, for the caller's return expression.
+    fn function_of_q(&mut self, header: &str, roots: &[Id], speeds: Option<&str>) -> Vec<String> {
+        let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
+        let codes = em.emit(roots);
+        let out = &mut self.out;
+        let _ = writeln!(out, "{header}");
+        let need = used(&self.ex, roots);
+        out.push_str(&bindings(self.eq, &self.leaves, &need, "q", speeds, None, false));
         out.push_str(&em.lines.join("\n"));
-        let _ = writeln!(out, "\n{}\n}}", array(&codes));
+        codes
     }
 
     /// `configuration`: the residuals `f(q)` of the configuration constraints, where the
@@ -109,21 +104,9 @@ impl Module<'_> {
         d.push_str("```");
         doc(&mut self.out, &d);
         let roots: Vec<Id> = c.configuration.iter().map(|f| f.1).collect();
-        let mut em = Emitter::new(&self.ex, self.leaves.clone(), &self.prefix);
-        let codes = em.emit(&roots);
-        let out = &mut self.out;
-        let _ = writeln!(out, "pub fn configuration(&self, q: &[F; N]) -> [F; {}] {{", roots.len());
-        out.push_str(&bindings(
-            self.eq,
-            &self.leaves,
-            &used(&self.ex, &roots),
-            "q",
-            None,
-            None,
-            false,
-        ));
-        out.push_str(&em.lines.join("\n"));
-        let _ = writeln!(out, "\n{}\n}}", array(&codes));
+        let header = format!("pub fn configuration(&self, q: &[F; N]) -> [F; {}] {{", roots.len());
+        let codes = self.function_of_q(&header, &roots, None);
+        let _ = writeln!(self.out, "\n{}\n}}", array(&codes));
     }
 
     /// `speeds`: all the speeds at the state, the dependent ones solved.
